@@ -1,0 +1,64 @@
+//! # eepa-law
+//!
+//! The elasto-plastic adhesive DEM contact law of Thakur, Morrissey, Sun, Chen and Ooi
+//! (the paper's Eq. 1, and Eq. 2 for n = 1), with LIGGGHTS-compatible tangential and rolling
+//! sub-models and Hertz–Mindlin for particle–wall contacts.
+//!
+//! The law is data in, data out: [`PairParams`] are validated once per type pair into a
+//! [`Law`]; a contact's state is a few doubles of history that live in the host engine's
+//! storage; the kernels are pure functions with no allocation, I/O or globals. The same
+//! functions serve the LIGGGHTS shim (through the C ABI crate) and the mini-solver.
+//!
+//! Sub-models are chosen once per run: [`with_shape!`] turns the exponents into a concrete
+//! type, so the per-contact code is monomorphised and `n = 1` never calls `pow`.
+//!
+//! Sign conventions (LIGGGHTS'): the normal `en` points from body j to body i; normal force
+//! positive is repulsive; the normal relative velocity (vi − vj)·en is negative while the
+//! bodies approach.
+
+pub mod contact;
+pub mod hertz;
+pub mod normal;
+pub mod params;
+pub mod rolling;
+pub mod tangential;
+pub mod timestep;
+pub mod vector;
+
+pub use contact::{pair_contact, pair_kinematics, wall_kinematics, Bodies, ContactForces, Kinematics};
+pub use hertz::{HertzLaw, HertzParams, Material};
+pub use normal::{hysteresis, normal_force, Branch, Exponents, Hysteresis, Linear, NormalForce, Power, PowerChi};
+pub use params::{
+    FrictionLimit, Law, NormalLaw, NormalParams, PairParams, ParamError, RollingModel, Shape, TangentialModel,
+};
+pub use vector::Vec3;
+
+/// Run `$body` with `$e` bound to the concrete [`Exponents`] type of `$shape` (a [`Shape`]):
+/// the one place where the exponents are dispatched, outside any per-contact loop.
+///
+/// ```
+/// use eepa_law::{with_shape, NormalParams, hysteresis};
+/// let law = NormalParams::default().validate().unwrap();
+/// let mut max_overlap = 0.0;
+/// let f = with_shape!(law.shape, e => hysteresis(e, &law, 1e-5, &mut max_overlap).force);
+/// assert_eq!(f, 1e-2);
+/// ```
+#[macro_export]
+macro_rules! with_shape {
+    ($shape:expr, $e:ident => $body:expr) => {
+        match $shape {
+            $crate::Shape::Linear => {
+                let $e = $crate::Linear;
+                $body
+            }
+            $crate::Shape::Power { n } => {
+                let $e = $crate::Power::new(n);
+                $body
+            }
+            $crate::Shape::PowerChi { n, chi } => {
+                let $e = $crate::PowerChi::new(n, chi);
+                $body
+            }
+        }
+    };
+}

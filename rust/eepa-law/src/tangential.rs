@@ -1,0 +1,109 @@
+//! Tangential force: LIGGGHTS' `tangential history` (incremental spring, Coulomb limit) and
+//! `tangential no_history` (viscous, Coulomb limit). The friction limit itself (μ|Fn| or the
+//! EEPA form) is computed by the caller and passed in as a force.
+
+use crate::vector::{dot, norm, Vec3};
+
+/// Tangential force on body i, N, and whether the friction limit was active.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tangential {
+    pub force: Vec3,
+    pub sliding: bool,
+}
+
+/// Incremental shear spring. `shear` (history, m) is advanced by the relative tangential
+/// velocity at the contact point `vtr` over `dt` and projected back onto the current tangent
+/// plane (the contact rotates), then Ft = −kt·shear is capped at `friction_limit` (N). While
+/// sliding, the spring is shortened so that it holds exactly the capped force; while sticking,
+/// viscous damping −γt·vtr is added. `update` false evaluates without touching history
+/// (LIGGGHTS' `shearupdate` off).
+#[inline(always)]
+pub fn history_spring(
+    shear: &mut Vec3,
+    en: Vec3,
+    vtr: Vec3,
+    dt: f64,
+    kt: f64,
+    gammat: f64,
+    friction_limit: f64,
+    update: bool,
+) -> Tangential {
+    if update {
+        shear[0] += vtr[0] * dt;
+        shear[1] += vtr[1] * dt;
+        shear[2] += vtr[2] * dt;
+        // Rotate onto the tangent plane by removing the normal part.
+        let along = dot(*shear, en);
+        shear[0] -= along * en[0];
+        shear[1] -= along * en[1];
+        shear[2] -= along * en[2];
+    }
+    let shear_length = norm(*shear);
+    let mut force = [-(kt * shear[0]), -(kt * shear[1]), -(kt * shear[2])];
+    let spring_force = kt * shear_length;
+    if spring_force > friction_limit {
+        if shear_length != 0.0 {
+            let ratio = friction_limit / spring_force;
+            force = [force[0] * ratio, force[1] * ratio, force[2] * ratio];
+            if update {
+                *shear = [-force[0] / kt, -force[1] / kt, -force[2] / kt];
+            }
+        } else {
+            force = [0.0; 3];
+        }
+        Tangential { force, sliding: true }
+    } else {
+        force[0] -= gammat * vtr[0];
+        force[1] -= gammat * vtr[1];
+        force[2] -= gammat * vtr[2];
+        Tangential { force, sliding: false }
+    }
+}
+
+/// Viscous tangential force −γ·vtr with γ reduced so that |Ft| ≤ `friction_limit`.
+#[inline(always)]
+pub fn viscous(vtr: Vec3, gammat: f64, friction_limit: f64) -> Tangential {
+    let speed = norm(vtr);
+    let (gamma, sliding) =
+        if friction_limit < gammat * speed { (friction_limit / speed, true) } else { (gammat, false) };
+    Tangential { force: [-gamma * vtr[0], -gamma * vtr[1], -gamma * vtr[2]], sliding }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sticking_spring_is_minus_kt_times_displacement() {
+        let mut shear = [0.0; 3];
+        let t = history_spring(&mut shear, [0.0, 0.0, 1.0], [1.0, 0.0, 0.0], 1e-6, 100.0, 0.0, 1.0, true);
+        assert_eq!(shear, [1e-6, 0.0, 0.0]);
+        assert_eq!(t.force, [-(100.0 * 1e-6), -0.0, -0.0]);
+        assert!(!t.sliding);
+    }
+
+    #[test]
+    fn sliding_caps_force_and_shortens_the_spring() {
+        let mut shear = [1.0, 0.0, 0.0];
+        let t = history_spring(&mut shear, [0.0, 0.0, 1.0], [0.0; 3], 1e-6, 10.0, 0.0, 2.0, true);
+        assert!(t.sliding);
+        assert_eq!(t.force, [-2.0, 0.0, 0.0]);
+        assert_eq!(shear, [0.2, 0.0, 0.0]);
+    }
+
+    #[test]
+    fn shear_is_projected_onto_the_new_tangent_plane() {
+        let mut shear = [1e-6, 0.0, 1e-6];
+        history_spring(&mut shear, [0.0, 0.0, 1.0], [0.0; 3], 1e-6, 10.0, 0.0, 1.0, true);
+        assert_eq!(shear, [1e-6, 0.0, 0.0]);
+    }
+
+    #[test]
+    fn zero_friction_limit_gives_no_force() {
+        let mut shear = [0.0; 3];
+        let t = history_spring(&mut shear, [0.0, 0.0, 1.0], [0.0; 3], 1e-6, 10.0, 0.0, 0.0, true);
+        assert_eq!(t.force, [0.0; 3]);
+        let v = viscous([0.0; 3], 1.0, 0.0);
+        assert_eq!(v.force, [-0.0; 3]);
+    }
+}
