@@ -1,0 +1,357 @@
+//! # eepa-capi
+//!
+//! The C ABI of the eepa contact law: the functions declared in `liggghts/include/eepa.h`.
+//! The header is the contract; `build.rs` generates [`ffi`] from it with bindgen, and
+//! [`signatures_match_the_header`] fails to compile if an exported function here differs from
+//! its declaration there.
+//!
+//! Every exported function runs inside [`guard::call`]: a panic becomes `EEPA_ERR_INTERNAL`,
+//! a null pointer `EEPA_ERR_NULL_POINTER`, a NaN or infinite input `EEPA_ERR_INVALID_INPUT`,
+//! and the detailed message is kept for [`eepa_last_error`]. Outputs and history are written
+//! only on success.
+
+#![allow(clippy::missing_safety_doc)] // the safety contract of each function is the header's
+#![allow(non_upper_case_globals)] // bindgen's constant names for the C enums
+
+pub mod ffi {
+    //! Declarations generated from `liggghts/include/eepa.h`.
+    #![allow(non_upper_case_globals, non_camel_case_types, non_snake_case, dead_code)]
+    include!(concat!(env!("OUT_DIR"), "/eepa_bindings.rs"));
+}
+
+mod convert;
+mod guard;
+
+use std::ffi::{c_char, CStr};
+
+use eepa_law::params::HISTORY_NAMES;
+use eepa_law::rolling::{self, RollingTorque};
+use eepa_law::{pair_contact, pair_kinematics, timestep, with_shape, Bodies, RollingModel};
+
+use crate::convert::{branch_code, check_finite, law_from_prepared, prepared_from_params, vec_finite};
+use crate::ffi::*;
+use crate::guard::{call, Error};
+
+/// Library version, NUL-terminated for C.
+const VERSION: &CStr = match CStr::from_bytes_with_nul(concat!("eepa ", env!("CARGO_PKG_VERSION"), "\0").as_bytes()) {
+    Ok(v) => v,
+    Err(_) => panic!("version string"),
+};
+
+#[no_mangle]
+pub extern "C" fn eepa_abi_version() -> u32 {
+    EEPA_ABI_VERSION
+}
+
+#[no_mangle]
+pub extern "C" fn eepa_version() -> *const c_char {
+    VERSION.as_ptr()
+}
+
+#[no_mangle]
+pub extern "C" fn eepa_status_message(status: i32) -> *const c_char {
+    guard::status_message(status).as_ptr()
+}
+
+#[no_mangle]
+pub extern "C" fn eepa_last_error() -> *const c_char {
+    guard::last_error_ptr()
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn eepa_default_params(out: *mut eepa_params) -> i32 {
+    call(|| {
+        let out = guard::out_ptr(out, "out")?;
+        *out = convert::params_to_c(&eepa_law::PairParams::default());
+        Ok(())
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn eepa_prepare(params: *const eepa_params, out: *mut eepa_prepared) -> i32 {
+    call(|| {
+        let params = guard::in_ptr(params, "params")?;
+        let out = guard::out_ptr(out, "out")?;
+        *out = prepared_from_params(params)?;
+        Ok(())
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn eepa_history_size(prepared: *const eepa_prepared, count: *mut u32) -> i32 {
+    call(|| {
+        let prepared = convert::checked_prepared(prepared)?;
+        let count = guard::out_ptr(count, "count")?;
+        *count = prepared.history_size;
+        Ok(())
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn eepa_history_name(prepared: *const eepa_prepared, index: u32, name: *mut *const c_char) -> i32 {
+    call(|| {
+        let prepared = convert::checked_prepared(prepared)?;
+        let name = guard::out_ptr(name, "name")?;
+        let law = law_from_prepared(prepared);
+        let layout = law.history_layout();
+        let Some(label) = layout.get(index as usize) else {
+            return Err(Error::OutOfRange(format!(
+                "history index {index} is past the end: this configuration keeps {} doubles",
+                layout.len()
+            )));
+        };
+        *name = convert::history_name_ptr(label);
+        Ok(())
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn eepa_normal_force(
+    prepared: *const eepa_prepared,
+    input: *const eepa_normal_input,
+    history: *mut f64,
+    out: *mut eepa_normal_output,
+) -> i32 {
+    call(|| {
+        let prepared = convert::checked_prepared(prepared)?;
+        let input = guard::in_ptr(input, "input")?;
+        let history = guard::out_ptr(history, "history")?;
+        let out = guard::out_ptr(out, "out")?;
+        check_finite("input.overlap", input.overlap)?;
+        check_finite("input.normal_velocity", input.normal_velocity)?;
+        check_finite("input.effective_mass", input.effective_mass)?;
+        if !(input.effective_mass > 0.0) {
+            return Err(Error::InvalidInput(format!("input.effective_mass = {:e} must be > 0", input.effective_mass)));
+        }
+        convert::check_max_overlap(*history)?;
+        let law = law_from_prepared(prepared);
+        let mut max_overlap = *history;
+        let f = with_shape!(law.normal.shape, e => eepa_law::normal_force(
+            e, &law.normal, input.overlap, input.normal_velocity, input.effective_mass, &mut max_overlap));
+        let kt = law.params.tangential_stiffness_ratio * f.stiffness;
+        let gammat = if law.params.tangential_damping {
+            eepa_law::normal::damping_coefficient(&law.normal, input.effective_mass, kt)
+        } else {
+            0.0
+        };
+        let result = eepa_normal_output {
+            force: f.force,
+            elastic_force: f.elastic_force,
+            adhesion_force: f.adhesion,
+            normal_stiffness: f.stiffness,
+            tangential_stiffness: kt,
+            normal_damping: f.damping,
+            tangential_damping: gammat,
+            branch: branch_code(f.branch),
+        };
+        convert::check_output("normal force", &[result.force, result.normal_stiffness, result.tangential_stiffness, result.normal_damping, max_overlap], input.overlap)?;
+        *history = max_overlap;
+        *out = result;
+        Ok(())
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn eepa_contact(
+    prepared: *const eepa_prepared,
+    input: *const eepa_contact_input,
+    history: *mut f64,
+    out: *mut eepa_contact_output,
+) -> i32 {
+    call(|| {
+        let prepared = convert::checked_prepared(prepared)?;
+        let input = guard::in_ptr(input, "input")?;
+        let out = guard::out_ptr(out, "out")?;
+        let n_history = prepared.history_size as usize;
+        let history = guard::slice_ptr(history, n_history, "history")?;
+        convert::check_contact_input(input)?;
+        for (k, value) in history.iter().enumerate() {
+            check_finite(HISTORY_NAMES.get(k).copied().unwrap_or("history"), *value)?;
+        }
+        convert::check_max_overlap(history[0])?;
+        let law = law_from_prepared(prepared);
+        let bodies = Bodies {
+            delta: input.delta,
+            radius_i: input.radius_i,
+            radius_j: input.radius_j,
+            velocity_i: input.velocity_i,
+            velocity_j: input.velocity_j,
+            omega_i: input.omega_i,
+            omega_j: input.omega_j,
+        };
+        let Some(kin) = pair_kinematics(&bodies) else {
+            // Apart: no force, and the contact's history ends (LIGGGHTS drops it).
+            history.fill(0.0);
+            *out = eepa_contact_output {
+                overlap: (input.radius_i + input.radius_j) - eepa_law::vector::norm(input.delta),
+                branch: branch_code(eepa_law::Branch::Separated),
+                ..Default::default()
+            };
+            return Ok(());
+        };
+        let mut scratch = [0.0; EEPA_MAX_HISTORY as usize];
+        scratch[..n_history].copy_from_slice(history);
+        let f = with_shape!(law.normal.shape, e => pair_contact(
+            e, &law, &kin, &bodies, input.mass_i, input.mass_j, input.dt,
+            &mut scratch[..n_history], input.update_history != 0));
+        let result = eepa_contact_output {
+            force_i: f.force_i,
+            torque_i: f.torque_i,
+            torque_j: f.torque_j,
+            overlap: kin.overlap,
+            normal_force: f.normal.force,
+            branch: branch_code(f.normal.branch),
+            sliding: f.sliding as i32,
+        };
+        if !(vec_finite(result.force_i) && vec_finite(result.torque_i) && vec_finite(result.torque_j))
+            || scratch.iter().any(|h| !h.is_finite())
+        {
+            return Err(Error::InvalidInput(format!(
+                "the contact at overlap {:e} m overflows with these parameters (non-finite force)",
+                kin.overlap
+            )));
+        }
+        history.copy_from_slice(&scratch[..n_history]);
+        *out = result;
+        Ok(())
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn eepa_rolling_torque(
+    prepared: *const eepa_prepared,
+    input: *const eepa_rolling_input,
+    history: *mut f64,
+    out: *mut eepa_rolling_output,
+) -> i32 {
+    call(|| {
+        let prepared = convert::checked_prepared(prepared)?;
+        let input = guard::in_ptr(input, "input")?;
+        let out = guard::out_ptr(out, "out")?;
+        convert::check_rolling_input(input)?;
+        let law = law_from_prepared(prepared);
+        let p = &law.params;
+        let wall = !(input.radius_j > 0.0);
+        let radius_j = if wall { None } else { Some(input.radius_j) };
+        let reff = rolling::effective_radius(input.radius_i, radius_j);
+        let spin = if wall {
+            input.omega_i
+        } else {
+            eepa_law::vector::sub(input.omega_i, input.omega_j)
+        };
+        let torque = match p.rolling {
+            RollingModel::Off => RollingTorque::default(),
+            RollingModel::Cdt => {
+                rolling::cdt(input.normal, spin, input.normal_stiffness, input.overlap, reff, p.rolling_friction)
+            }
+            RollingModel::Edem => rolling::edem(
+                input.normal_force,
+                p.rolling_friction,
+                input.radius_i,
+                input.omega_i,
+                radius_j.map(|r| (r, input.omega_j)),
+            ),
+            RollingModel::Epsd2 => {
+                let spring = guard::slice_ptr(history, 3, "history")?;
+                let mut state = [spring[0], spring[1], spring[2]];
+                check_finite("history (rolling spring)", state[0] + state[1] + state[2])?;
+                let t = rolling::epsd2(
+                    &mut state,
+                    input.normal,
+                    spin,
+                    input.tangential_stiffness,
+                    reff,
+                    input.normal_force,
+                    p.rolling_friction,
+                    input.dt,
+                    input.update_history != 0,
+                );
+                spring.copy_from_slice(&state);
+                t
+            }
+        };
+        *out = eepa_rolling_output { torque_i: torque.torque_i, torque_j: torque.torque_j };
+        Ok(())
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn eepa_stable_timestep(
+    prepared: *const eepa_prepared,
+    mass_i: f64,
+    mass_j: f64,
+    overlap: f64,
+    out: *mut eepa_timestep_estimate,
+) -> i32 {
+    call(|| {
+        let prepared = convert::checked_prepared(prepared)?;
+        let out = guard::out_ptr(out, "out")?;
+        for (name, value) in [("mass_i", mass_i), ("mass_j", mass_j), ("overlap", overlap)] {
+            check_finite(name, value)?;
+            if !(value > 0.0) {
+                return Err(Error::InvalidInput(format!("{name} = {value:e} must be > 0")));
+            }
+        }
+        let law = law_from_prepared(prepared);
+        let est = timestep::spring_timestep(&law.normal, mass_i, mass_j, overlap);
+        *out = eepa_timestep_estimate { spring: est.spring, spring_damped: est.spring_damped };
+        Ok(())
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn eepa_rayleigh_time(
+    radius: f64,
+    density: f64,
+    shear_modulus: f64,
+    poisson_ratio: f64,
+    out: *mut f64,
+) -> i32 {
+    call(|| {
+        let out = guard::out_ptr(out, "out")?;
+        for (name, value) in [("radius", radius), ("density", density), ("shear_modulus", shear_modulus)] {
+            check_finite(name, value)?;
+            if !(value > 0.0) {
+                return Err(Error::InvalidInput(format!("{name} = {value:e} must be > 0")));
+            }
+        }
+        check_finite("poisson_ratio", poisson_ratio)?;
+        if !(poisson_ratio > -1.0 && poisson_ratio < 0.5) {
+            return Err(Error::InvalidInput(format!("poisson_ratio = {poisson_ratio} must be in (-1, 0.5)")));
+        }
+        *out = timestep::rayleigh_time(radius, density, shear_modulus, poisson_ratio);
+        Ok(())
+    })
+}
+
+/// Compile-time proof that every exported function has exactly the type the header declares.
+#[allow(dead_code)]
+fn signatures_match_the_header() {
+    // Each pair of casts must unify argument by argument and in the return type.
+    fn same<T>(_: T, _: T) {}
+    same(ffi::eepa_abi_version as unsafe extern "C" fn() -> u32, eepa_abi_version as unsafe extern "C" fn() -> u32);
+    same(ffi::eepa_version as unsafe extern "C" fn() -> _, eepa_version as unsafe extern "C" fn() -> _);
+    same(ffi::eepa_last_error as unsafe extern "C" fn() -> _, eepa_last_error as unsafe extern "C" fn() -> _);
+    same(ffi::eepa_status_message as unsafe extern "C" fn(_) -> _, eepa_status_message as unsafe extern "C" fn(_) -> _);
+    same(ffi::eepa_default_params as unsafe extern "C" fn(_) -> _, eepa_default_params as unsafe extern "C" fn(_) -> _);
+    same(ffi::eepa_prepare as unsafe extern "C" fn(_, _) -> _, eepa_prepare as unsafe extern "C" fn(_, _) -> _);
+    same(ffi::eepa_history_size as unsafe extern "C" fn(_, _) -> _, eepa_history_size as unsafe extern "C" fn(_, _) -> _);
+    same(ffi::eepa_history_name as unsafe extern "C" fn(_, _, _) -> _, eepa_history_name as unsafe extern "C" fn(_, _, _) -> _);
+    same(
+        ffi::eepa_normal_force as unsafe extern "C" fn(_, _, _, _) -> _,
+        eepa_normal_force as unsafe extern "C" fn(_, _, _, _) -> _,
+    );
+    same(ffi::eepa_contact as unsafe extern "C" fn(_, _, _, _) -> _, eepa_contact as unsafe extern "C" fn(_, _, _, _) -> _);
+    same(
+        ffi::eepa_rolling_torque as unsafe extern "C" fn(_, _, _, _) -> _,
+        eepa_rolling_torque as unsafe extern "C" fn(_, _, _, _) -> _,
+    );
+    same(
+        ffi::eepa_stable_timestep as unsafe extern "C" fn(_, _, _, _, _) -> _,
+        eepa_stable_timestep as unsafe extern "C" fn(_, _, _, _, _) -> _,
+    );
+    same(
+        ffi::eepa_rayleigh_time as unsafe extern "C" fn(_, _, _, _, _) -> _,
+        eepa_rayleigh_time as unsafe extern "C" fn(_, _, _, _, _) -> _,
+    );
+}

@@ -1,0 +1,132 @@
+//! The C ABI from Rust: invalid parameters, hard inputs and random contacts never produce a
+//! NaN, an infinity or a panic; errors name what is wrong.
+
+use std::ffi::CStr;
+
+use eepa_capi::ffi::{
+    eepa_contact_input, eepa_contact_output, eepa_normal_input, eepa_normal_output, eepa_params, eepa_prepared,
+    eepa_status_EEPA_ERR_INVALID_INPUT, eepa_status_EEPA_ERR_INVALID_PARAM, EEPA_ABI_VERSION, EEPA_MAX_HISTORY,
+};
+use eepa_capi::{eepa_abi_version, eepa_contact, eepa_default_params, eepa_last_error, eepa_normal_force, eepa_prepare};
+use proptest::prelude::*;
+
+fn last_error() -> String {
+    unsafe { CStr::from_ptr(eepa_last_error()) }.to_string_lossy().into_owned()
+}
+
+fn defaults() -> eepa_params {
+    let mut p = eepa_params::default();
+    assert_eq!(unsafe { eepa_default_params(&mut p) }, 0);
+    p
+}
+
+fn prepare(p: &eepa_params) -> Result<eepa_prepared, (i32, String)> {
+    let mut out = eepa_prepared::default();
+    match unsafe { eepa_prepare(p, &mut out) } {
+        0 => Ok(out),
+        s => Err((s, last_error())),
+    }
+}
+
+#[test]
+fn each_invalid_parameter_is_refused_with_its_name() {
+    let base = defaults();
+    let cases: Vec<(eepa_params, &str)> = vec![
+        (eepa_params { loading_stiffness: -1.0, ..base }, "loading_stiffness"),
+        (eepa_params { unloading_stiffness: 10.0, ..base }, "unloading_stiffness"),
+        (eepa_params { adhesion_stiffness: -5.0, ..base }, "adhesion_stiffness"),
+        (eepa_params { overlap_exponent: 0.0, ..base }, "overlap_exponent"),
+        (eepa_params { adhesion_exponent: -1.0, ..base }, "adhesion_exponent"),
+        (eepa_params { restitution: 0.0, ..base }, "restitution"),
+        (eepa_params { restitution: f64::NAN, ..base }, "restitution"),
+        (eepa_params { tangential_stiffness_ratio: 0.0, ..base }, "tangential_stiffness_ratio"),
+        (eepa_params { friction: -0.1, ..base }, "friction"),
+        (eepa_params { rolling_friction: f64::INFINITY, ..base }, "rolling_friction"),
+        (eepa_params { pull_off_force: f64::NAN, ..base }, "pull_off_force"),
+        (eepa_params { tangential_model: 7, ..base }, "tangential_model"),
+        (eepa_params { friction_limit: -1, ..base }, "friction_limit"),
+        (eepa_params { tangential_damping: 2, ..base }, "tangential_damping"),
+    ];
+    for (params, name) in cases {
+        let (status, message) = prepare(&params).unwrap_err();
+        assert_eq!(status, eepa_status_EEPA_ERR_INVALID_PARAM as i32, "{name}");
+        assert!(message.contains(name), "{name}: {message}");
+    }
+}
+
+#[test]
+fn non_finite_history_is_refused_and_left_alone() {
+    let prepared = prepare(&defaults()).unwrap();
+    let input = eepa_normal_input { overlap: 1e-5, normal_velocity: 0.0, effective_mass: 1e-6 };
+    let mut out = eepa_normal_output::default();
+    for bad in [f64::NAN, f64::INFINITY, -1e-6] {
+        let mut history = [bad, 0.0, 0.0, 0.0];
+        let status = unsafe { eepa_normal_force(&prepared, &input, history.as_mut_ptr(), &mut out) };
+        assert_eq!(status, eepa_status_EEPA_ERR_INVALID_INPUT as i32);
+        assert!(last_error().contains("max_overlap"), "{}", last_error());
+        assert!(history[0].is_nan() || history[0] == bad);
+    }
+}
+
+#[test]
+fn an_overlap_that_overflows_is_an_error_not_an_infinity() {
+    let prepared = prepare(&eepa_params { overlap_exponent: 2.0, ..defaults() }).unwrap();
+    let input = eepa_normal_input { overlap: 1e200, normal_velocity: 0.0, effective_mass: 1e-6 };
+    let mut history = [0.0; 4];
+    let mut out = eepa_normal_output::default();
+    let status = unsafe { eepa_normal_force(&prepared, &input, history.as_mut_ptr(), &mut out) };
+    assert_eq!(status, eepa_status_EEPA_ERR_INVALID_INPUT as i32);
+    assert!(last_error().contains("overflows"), "{}", last_error());
+    assert_eq!(history[0], 0.0, "history untouched on error");
+}
+
+#[test]
+fn abi_version_matches_the_header() {
+    assert_eq!(eepa_abi_version(), EEPA_ABI_VERSION);
+}
+
+fn finite_vec(range: f64) -> impl Strategy<Value = [f64; 3]> {
+    [-range..range, -range..range, -range..range]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 3000, ..ProptestConfig::default() })]
+
+    /// Any finite contact of any valid parameters gives a finite answer or a clear error.
+    #[test]
+    fn random_contacts_are_finite(
+        n in prop_oneof![Just(1.0), Just(1.5), 0.5f64..2.5],
+        ratio in 1.0f64..1000.0,
+        rolling in 0i32..4,
+        tangential in 0i32..3,
+        limit in 0i32..2,
+        e in 0.05f64..1.0,
+        delta in finite_vec(1.2e-3),
+        vi in finite_vec(10.0), vj in finite_vec(10.0), wi in finite_vec(1e3), wj in finite_vec(1e3),
+        steps in 1usize..20,
+    ) {
+        let params = eepa_params {
+            overlap_exponent: n,
+            unloading_stiffness: 1e3 * ratio,
+            rolling_model: rolling,
+            tangential_model: tangential,
+            friction_limit: limit,
+            restitution: e,
+            ..defaults()
+        };
+        let prepared = prepare(&params).unwrap();
+        let mut history = [0.0; EEPA_MAX_HISTORY as usize];
+        let mut input = eepa_contact_input {
+            delta, radius_i: 5e-4, radius_j: 6e-4, mass_i: 2.3e-6, mass_j: 3.9e-6,
+            velocity_i: vi, velocity_j: vj, omega_i: wi, omega_j: wj, dt: 1e-6, update_history: 1,
+        };
+        for _ in 0..steps {
+            let mut out = eepa_contact_output::default();
+            let status = unsafe { eepa_contact(&prepared, &input, history.as_mut_ptr(), &mut out) };
+            prop_assert_eq!(status, 0, "{}", last_error());
+            prop_assert!(out.force_i.iter().chain(&out.torque_i).chain(&out.torque_j).all(|v| v.is_finite()));
+            prop_assert!(history.iter().all(|h| h.is_finite()));
+            for k in 0..3 { input.delta[k] += (vi[k] - vj[k]) * 1e-6; }
+        }
+    }
+}
