@@ -135,10 +135,67 @@ pub fn assemble(kin: &Kinematics, normal: NormalForce, tangential: Tangential, r
     ContactForces { force_i, torque_i, torque_j, normal, sliding: tangential.sliding }
 }
 
-/// The particle–particle contact of `law` between bodies with kinematics `kin`.
-/// `history` holds `law.history_layout().len()` doubles (zeros for a new contact);
-/// `update` false evaluates without advancing the shear and rolling springs.
-#[inline(always)]
+/// A tangential sub-model as a type, so that [`pair_contact_with`] is compiled once per
+/// sub-model and never tests it per contact.
+pub trait TangentialKind: Copy {
+    const MODEL: TangentialModel;
+}
+/// A rolling sub-model as a type (see [`TangentialKind`]).
+pub trait RollingKind: Copy {
+    const MODEL: RollingModel;
+}
+
+macro_rules! kinds {
+    ($trait:ident, $enum:ident, $($name:ident => $variant:ident),*) => {$(
+        #[doc = concat!("`", stringify!($enum), "::", stringify!($variant), "` as a type.")]
+        #[derive(Clone, Copy, Debug, Default)]
+        pub struct $name;
+        impl $trait for $name {
+            const MODEL: $enum = $enum::$variant;
+        }
+    )*};
+}
+kinds!(TangentialKind, TangentialModel, TangentialOff => Off, TangentialHistory => History, TangentialNoHistory => NoHistory);
+kinds!(RollingKind, RollingModel, RollingOff => Off, RollingCdt => Cdt, RollingEdem => Edem, RollingEpsd2 => Epsd2);
+
+/// Run `$body` with `$e` bound to the exponents of `$law` and the type names `$t`, `$r` to its
+/// tangential and rolling sub-models: the one dispatch of a run, outside the pair loop.
+///
+/// ```
+/// use eepa_law::*;
+/// let law = PairParams::default().validate().unwrap();
+/// let name = with_contact_models!(law, e, T, R => std::any::type_name::<(T, R)>());
+/// assert!(name.contains("TangentialHistory") && name.contains("RollingEdem"));
+/// ```
+#[macro_export]
+macro_rules! with_contact_models {
+    ($law:expr, $e:ident, $t:ident, $r:ident => $body:expr) => {
+        $crate::with_shape!($law.normal.shape, $e => {
+            $crate::with_contact_models!(@tangential $law, $t, $r => $body)
+        })
+    };
+    (@tangential $law:expr, $t:ident, $r:ident => $body:expr) => {
+        match $law.params.tangential {
+            $crate::TangentialModel::Off => { type $t = $crate::contact::TangentialOff; $crate::with_contact_models!(@rolling $law, $r => $body) }
+            $crate::TangentialModel::History => { type $t = $crate::contact::TangentialHistory; $crate::with_contact_models!(@rolling $law, $r => $body) }
+            $crate::TangentialModel::NoHistory => { type $t = $crate::contact::TangentialNoHistory; $crate::with_contact_models!(@rolling $law, $r => $body) }
+        }
+    };
+    (@rolling $law:expr, $r:ident => $body:expr) => {
+        match $law.params.rolling {
+            $crate::RollingModel::Off => { type $r = $crate::contact::RollingOff; $body }
+            $crate::RollingModel::Cdt => { type $r = $crate::contact::RollingCdt; $body }
+            $crate::RollingModel::Edem => { type $r = $crate::contact::RollingEdem; $body }
+            $crate::RollingModel::Epsd2 => { type $r = $crate::contact::RollingEpsd2; $body }
+        }
+    };
+}
+
+/// The particle–particle contact of `law`, dispatching its sub-models at run time: for a
+/// single call (the C ABI). Loops over many contacts use [`pair_contact_with`] inside
+/// [`with_contact_models!`].
+#[allow(clippy::too_many_arguments)]
+#[inline]
 pub fn pair_contact<E: Exponents>(
     exponents: E,
     law: &Law,
@@ -150,12 +207,35 @@ pub fn pair_contact<E: Exponents>(
     history: &mut [f64],
     update: bool,
 ) -> ContactForces {
+    let _ = exponents;
+    crate::with_contact_models!(law, e, T, R => pair_contact_with::<_, T, R>(e, law, kin, bodies, mass_i, mass_j, dt, history, update))
+}
+
+/// The particle–particle contact of `law` between bodies with kinematics `kin`, for the
+/// sub-models `T` and `R` (which must be `law`'s: [`with_contact_models!`] picks them).
+/// `history` holds `law.history_layout().len()` doubles (zeros for a new contact);
+/// `update` false evaluates without advancing the shear and rolling springs.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub fn pair_contact_with<E: Exponents, T: TangentialKind, R: RollingKind>(
+    exponents: E,
+    law: &Law,
+    kin: &Kinematics,
+    bodies: &Bodies,
+    mass_i: f64,
+    mass_j: f64,
+    dt: f64,
+    history: &mut [f64],
+    update: bool,
+) -> ContactForces {
+    debug_assert!(T::MODEL == law.params.tangential && R::MODEL == law.params.rolling);
     let p = &law.params;
     let effective_mass = mass_i * mass_j / (mass_i + mass_j);
     let normal = normal_force(exponents, &law.normal, kin.overlap, kin.normal_velocity, effective_mass, &mut history[0]);
 
     let kt = p.tangential_stiffness_ratio * normal.stiffness;
-    let tangential = match p.tangential {
+    // T::MODEL and R::MODEL are constants: each match folds to one arm at compile time.
+    let tangential = match T::MODEL {
         TangentialModel::Off => Tangential { force: [0.0; 3], sliding: false },
         model => {
             let limit_force = match p.friction_limit {
@@ -187,7 +267,7 @@ pub fn pair_contact<E: Exponents>(
     let relative_spin =
         [bodies.omega_i[0] - bodies.omega_j[0], bodies.omega_i[1] - bodies.omega_j[1], bodies.omega_i[2] - bodies.omega_j[2]];
     let reff = || rolling::effective_radius(bodies.radius_i, Some(bodies.radius_j));
-    let rolling = match p.rolling {
+    let rolling = match R::MODEL {
         RollingModel::Off => RollingTorque::default(),
         RollingModel::Cdt => rolling::cdt(kin.en, relative_spin, normal.stiffness, kin.overlap, reff(), p.rolling_friction),
         RollingModel::Edem => rolling::edem(
@@ -198,7 +278,7 @@ pub fn pair_contact<E: Exponents>(
             Some((bodies.radius_j, bodies.omega_j)),
         ),
         RollingModel::Epsd2 => {
-            let offset = law.rolling_history_offset().expect("epsd2 has rolling history");
+            let offset = if T::MODEL == TangentialModel::History { 4 } else { 1 };
             let spring: &mut Vec3 = (&mut history[offset..offset + 3]).try_into().expect("history holds the spring");
             rolling::epsd2(spring, kin.en, relative_spin, kt, reff(), normal.force, p.rolling_friction, dt, update)
         }

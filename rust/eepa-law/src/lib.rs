@@ -18,6 +18,7 @@
 
 pub mod contact;
 pub mod hertz;
+pub mod native;
 pub mod normal;
 pub mod params;
 pub mod rolling;
@@ -25,7 +26,7 @@ pub mod tangential;
 pub mod timestep;
 pub mod vector;
 
-pub use contact::{pair_contact, pair_kinematics, wall_kinematics, Bodies, ContactForces, Kinematics};
+pub use contact::{pair_contact, pair_contact_with, pair_kinematics, wall_kinematics, Bodies, ContactForces, Kinematics};
 pub use hertz::{HertzLaw, HertzParams, Material};
 pub use normal::{hysteresis, normal_force, Branch, Exponents, Hysteresis, Linear, NormalForce, Power, PowerChi};
 pub use params::{
