@@ -116,12 +116,11 @@ pub unsafe fn checked_prepared<'a>(ptr: *const eepa_prepared) -> Result<&'a eepa
     Ok(prepared)
 }
 
-/// Rebuild the law from a prepared struct without validating again (it was validated when the
-/// magic mark was written): a few loads and compares per call.
-#[inline]
-pub fn law_from_prepared(p: &eepa_prepared) -> Law {
+/// The normal law of a prepared struct, without validating again (it was validated when the
+/// magic mark was written): field copies and two compares, cheap enough for every contact.
+#[inline(always)]
+pub fn normal_law_from_prepared(p: &eepa_prepared) -> NormalLaw {
     let c = &p.params;
-    let params = params_from_c(c).unwrap_or_default();
     let n = c.overlap_exponent;
     let chi = p.adhesion_exponent;
     let shape = if n == 1.0 && chi == 1.0 {
@@ -131,17 +130,59 @@ pub fn law_from_prepared(p: &eepa_prepared) -> Law {
     } else {
         Shape::PowerChi { n, chi }
     };
+    NormalLaw {
+        k1: c.loading_stiffness,
+        k2: c.unloading_stiffness,
+        kadh: c.adhesion_stiffness,
+        f0: c.pull_off_force,
+        shape,
+        damping_factor: p.damping_factor,
+        adhesive_update: p.adhesive_update,
+    }
+}
+
+/// The whole law of a prepared struct. The sub-model codes were checked by eepa_prepare; the
+/// fallbacks below are never taken for a struct it filled.
+#[inline]
+pub fn law_from_prepared(p: &eepa_prepared) -> Law {
+    let c = &p.params;
+    let tangential = match c.tangential_model as u32 {
+        eepa_tangential_model_EEPA_TANGENTIAL_HISTORY => TangentialModel::History,
+        eepa_tangential_model_EEPA_TANGENTIAL_NO_HISTORY => TangentialModel::NoHistory,
+        _ => TangentialModel::Off,
+    };
+    let rolling = match c.rolling_model as u32 {
+        eepa_rolling_model_EEPA_ROLLING_CDT => RollingModel::Cdt,
+        eepa_rolling_model_EEPA_ROLLING_EDEM => RollingModel::Edem,
+        eepa_rolling_model_EEPA_ROLLING_EPSD2 => RollingModel::Epsd2,
+        _ => RollingModel::Off,
+    };
+    let friction_limit = if c.friction_limit as u32 == eepa_friction_limit_EEPA_FRICTION_EEPA {
+        FrictionLimit::Eepa
+    } else {
+        FrictionLimit::Coulomb
+    };
+    let normal = normal_law_from_prepared(p);
     Law {
-        params,
-        normal: NormalLaw {
-            k1: c.loading_stiffness,
-            k2: c.unloading_stiffness,
-            kadh: c.adhesion_stiffness,
-            f0: c.pull_off_force,
-            shape,
-            damping_factor: p.damping_factor,
-            adhesive_update: p.adhesive_update,
+        params: PairParams {
+            normal: NormalParams {
+                loading_stiffness: c.loading_stiffness,
+                unloading_stiffness: c.unloading_stiffness,
+                adhesion_stiffness: c.adhesion_stiffness,
+                overlap_exponent: c.overlap_exponent,
+                adhesion_exponent: Some(p.adhesion_exponent),
+                pull_off_force: c.pull_off_force,
+                restitution: c.restitution,
+            },
+            tangential_stiffness_ratio: c.tangential_stiffness_ratio,
+            friction: c.friction,
+            rolling_friction: c.rolling_friction,
+            tangential,
+            rolling,
+            friction_limit,
+            tangential_damping: c.tangential_damping != 0,
         },
+        normal,
     }
 }
 
@@ -185,15 +226,6 @@ pub fn check_max_overlap(max_overlap: f64) -> Result<(), Error> {
     }
 }
 
-/// A result that overflowed (e.g. δ^n of an absurd overlap) is reported, never returned.
-pub fn check_output(what: &str, values: &[f64], overlap: f64) -> Result<(), Error> {
-    if values.iter().all(|v| v.is_finite()) {
-        Ok(())
-    } else {
-        Err(Error::InvalidInput(format!("the {what} at overlap {overlap:e} m overflows with these parameters")))
-    }
-}
-
 pub fn check_contact_input(i: &eepa_contact_input) -> Result<(), Error> {
     check_vec("input.delta", i.delta)?;
     check_positive("input.radius_i", i.radius_i)?;
@@ -233,3 +265,4 @@ pub fn history_name_ptr(label: &str) -> *const c_char {
     ];
     NAMES.iter().find(|c| c.to_bytes() == label.as_bytes()).copied().unwrap_or(c"unknown").as_ptr()
 }
+

@@ -112,29 +112,48 @@ pub unsafe extern "C" fn eepa_normal_force(
     history: *mut f64,
     out: *mut eepa_normal_output,
 ) -> i32 {
+    // The LIGGGHTS shim calls this once per contact and step: it is the hot path of the
+    // plugin. Checks are one combined test on the way in and one on the way out; only when
+    // one fails are the inputs examined one by one to name the culprit.
     call(|| {
         let prepared = convert::checked_prepared(prepared)?;
         let input = guard::in_ptr(input, "input")?;
         let history = guard::out_ptr(history, "history")?;
         let out = guard::out_ptr(out, "out")?;
-        check_finite("input.overlap", input.overlap)?;
-        check_finite("input.normal_velocity", input.normal_velocity)?;
-        check_finite("input.effective_mass", input.effective_mass)?;
-        if !(input.effective_mass > 0.0) {
-            return Err(Error::InvalidInput(format!("input.effective_mass = {:e} must be > 0", input.effective_mass)));
+        let max_overlap_in = *history;
+        let inputs_ok = (input.overlap + input.normal_velocity + input.effective_mass + max_overlap_in).is_finite()
+            && input.effective_mass > 0.0
+            && max_overlap_in >= 0.0;
+        if !inputs_ok {
+            check_finite("input.overlap", input.overlap)?;
+            check_finite("input.normal_velocity", input.normal_velocity)?;
+            check_finite("input.effective_mass", input.effective_mass)?;
+            if !(input.effective_mass > 0.0) {
+                return Err(Error::InvalidInput(format!(
+                    "input.effective_mass = {:e} must be > 0",
+                    input.effective_mass
+                )));
+            }
+            convert::check_max_overlap(max_overlap_in)?;
         }
-        convert::check_max_overlap(*history)?;
-        let law = law_from_prepared(prepared);
-        let mut max_overlap = *history;
-        let f = with_shape!(law.normal.shape, e => eepa_law::normal_force(
-            e, &law.normal, input.overlap, input.normal_velocity, input.effective_mass, &mut max_overlap));
-        let kt = law.params.tangential_stiffness_ratio * f.stiffness;
-        let gammat = if law.params.tangential_damping {
-            eepa_law::normal::damping_coefficient(&law.normal, input.effective_mass, kt)
+        let law = convert::normal_law_from_prepared(prepared);
+        let mut max_overlap = max_overlap_in;
+        let f = with_shape!(law.shape, e => eepa_law::normal_force(
+            e, &law, input.overlap, input.normal_velocity, input.effective_mass, &mut max_overlap));
+        let kt = prepared.params.tangential_stiffness_ratio * f.stiffness;
+        let gammat = if prepared.params.tangential_damping != 0 {
+            eepa_law::normal::damping_coefficient(&law, input.effective_mass, kt)
         } else {
             0.0
         };
-        let result = eepa_normal_output {
+        if !(f.force + f.damping + gammat + max_overlap).is_finite() {
+            return Err(Error::InvalidInput(format!(
+                "the normal force at overlap {:e} m overflows with these parameters",
+                input.overlap
+            )));
+        }
+        *history = max_overlap;
+        *out = eepa_normal_output {
             force: f.force,
             elastic_force: f.elastic_force,
             adhesion_force: f.adhesion,
@@ -144,9 +163,6 @@ pub unsafe extern "C" fn eepa_normal_force(
             tangential_damping: gammat,
             branch: branch_code(f.branch),
         };
-        convert::check_output("normal force", &[result.force, result.normal_stiffness, result.tangential_stiffness, result.normal_damping, max_overlap], input.overlap)?;
-        *history = max_overlap;
-        *out = result;
         Ok(())
     })
 }

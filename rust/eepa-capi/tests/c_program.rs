@@ -1,5 +1,6 @@
 //! Builds tests/c/abi_check.c — a C program that calls every function of eepa.h — against
-//! the cdylib cargo built next to this test, runs it, and requires every check to pass.
+//! the crate's cdylib, runs it, and requires every check to pass. `cargo test` builds only the
+//! rlib, so the test first asks cargo for the cdylib, in the same profile and target folder.
 
 use std::path::PathBuf;
 use std::process::Command;
@@ -10,10 +11,27 @@ fn library_dir() -> PathBuf {
     exe.parent().and_then(|deps| deps.parent()).unwrap().to_path_buf()
 }
 
+/// Build libeepa_capi.so with the profile and target folder of this test binary.
+fn build_cdylib(lib_dir: &std::path::Path) {
+    let profile = lib_dir.file_name().and_then(|n| n.to_str()).unwrap_or("debug").to_string();
+    let target_dir = lib_dir.parent().expect("target folder");
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_string());
+    let mut command = Command::new(cargo);
+    command.args(["build", "-p", "eepa-capi", "--lib", "--target-dir"]).arg(target_dir);
+    if profile == "release" {
+        command.arg("--release");
+    } else if profile != "debug" {
+        command.args(["--profile", &profile]);
+    }
+    let status = command.status().expect("run cargo build for the cdylib");
+    assert!(status.success(), "cargo build -p eepa-capi --lib failed");
+}
+
 #[test]
 fn c_program_calls_every_function() {
     let manifest = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     let lib_dir = library_dir();
+    build_cdylib(&lib_dir);
     assert!(
         lib_dir.join("libeepa_capi.so").exists(),
         "libeepa_capi.so not found in {} (cargo builds it with this crate)",
