@@ -184,7 +184,9 @@ int32_t eepa_prepare(const eepa_params *params, eepa_prepared *out);
 
 /* Doubles of contact history a contact needs with these parameters (<= EEPA_MAX_HISTORY),
  * and the name and unit of each ("max_overlap [m]", "shear_x [m]", ...). History starts as
- * all zeros for a new contact. */
+ * all zeros for a new contact. Seen from the other body of the pair, the maximum overlap is
+ * the same value, while the shear displacement and the rolling spring torque change sign
+ * (LIGGGHTS hosts: register the first with newton flag "0", the others with "1"). */
 int32_t eepa_history_size(const eepa_prepared *prepared, uint32_t *count);
 int32_t eepa_history_name(const eepa_prepared *prepared, uint32_t index, const char **name);
 

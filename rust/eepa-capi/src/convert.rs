@@ -203,6 +203,10 @@ pub fn vec_finite(v: Vec3) -> bool {
 }
 
 fn check_vec(name: &str, v: Vec3) -> Result<(), Error> {
+    // Hot path: one test; the component is named (and its name formatted) only on failure.
+    if vec_finite(v) {
+        return Ok(());
+    }
     for (k, value) in v.iter().enumerate() {
         check_finite(&format!("{name}[{k}]"), *value)?;
     }

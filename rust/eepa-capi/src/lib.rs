@@ -152,11 +152,20 @@ pub unsafe extern "C" fn eepa_normal_force(
                 input.overlap
             )));
         }
+        // The kernel leaves kadh δ^χ at 0 on the virgin branch, where the force does not need
+        // it; the EEPA friction limit does.
+        let adhesion = if f.branch == eepa_law::Branch::Virgin
+            && prepared.params.friction_limit as u32 == eepa_friction_limit_EEPA_FRICTION_EEPA
+        {
+            with_shape!(law.shape, e => eepa_law::normal::adhesion_limit(e, &law, input.overlap))
+        } else {
+            f.adhesion
+        };
         *history = max_overlap;
         *out = eepa_normal_output {
             force: f.force,
             elastic_force: f.elastic_force,
-            adhesion_force: f.adhesion,
+            adhesion_force: adhesion,
             normal_stiffness: f.stiffness,
             tangential_stiffness: kt,
             normal_damping: f.damping,

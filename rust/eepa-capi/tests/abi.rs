@@ -130,3 +130,15 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn adhesion_force_is_reported_on_the_virgin_branch_for_the_eepa_friction_limit() {
+    let params = eepa_params { friction_limit: 1, ..defaults() };
+    let prepared = prepare(&params).unwrap();
+    let input = eepa_normal_input { overlap: 1e-5, normal_velocity: 0.0, effective_mass: 1e-6 };
+    let mut history = [0.0; 4];
+    let mut out = eepa_normal_output::default();
+    assert_eq!(unsafe { eepa_normal_force(&prepared, &input, history.as_mut_ptr(), &mut out) }, 0);
+    assert_eq!(out.branch, 1);
+    assert!((out.adhesion_force - 600.0 * 1e-5).abs() < 1e-18, "{}", out.adhesion_force);
+}

@@ -1,0 +1,156 @@
+/*
+ * eepa_shim.cpp — the out-of-line parts of the eepa LIGGGHTS models: property readers, the
+ * library check and the messages that stop a run.
+ */
+#include "eepa_shim.h"
+
+#include <cstdio>
+#include <cstring>
+#include <sstream>
+
+#include "comm.h"
+#include "error.h"
+#include "lammps.h"
+
+namespace EepaShim {
+
+const char *const LOADING_STIFFNESS = "eepaLoadingStiffness";
+const char *const UNLOADING_STIFFNESS = "eepaUnloadingStiffness";
+const char *const ADHESION_STIFFNESS = "eepaAdhesionStiffness";
+const char *const OVERLAP_EXPONENT = "eepaOverlapExponent";
+const char *const ADHESION_EXPONENT = "eepaAdhesionExponent";
+const char *const PULL_OFF_FORCE = "eepaPullOffForce";
+const char *const TANGENTIAL_STIFFNESS_RATIO = "eepaTangentialStiffnessRatio";
+const char *const RESTITUTION = "coefficientRestitution";
+
+#define EEPA_PAIR_PROPERTY(CREATOR, NAME)                                                   \
+    MatrixProperty *CREATOR(PropertyRegistry &registry, const char *caller, bool)          \
+    {                                                                                       \
+        return MODEL_PARAMS::createPerTypePairProperty(registry, NAME, caller);             \
+    }
+
+EEPA_PAIR_PROPERTY(createLoadingStiffness, LOADING_STIFFNESS)
+EEPA_PAIR_PROPERTY(createUnloadingStiffness, UNLOADING_STIFFNESS)
+EEPA_PAIR_PROPERTY(createAdhesionStiffness, ADHESION_STIFFNESS)
+EEPA_PAIR_PROPERTY(createOverlapExponent, OVERLAP_EXPONENT)
+EEPA_PAIR_PROPERTY(createAdhesionExponent, ADHESION_EXPONENT)
+EEPA_PAIR_PROPERTY(createPullOffForce, PULL_OFF_FORCE)
+EEPA_PAIR_PROPERTY(createTangentialStiffnessRatio, TANGENTIAL_STIFFNESS_RATIO)
+EEPA_PAIR_PROPERTY(createRestitution, RESTITUTION)
+
+#undef EEPA_PAIR_PROPERTY
+
+namespace {
+
+/* eepa_params field (as eepa_last_error() names it) -> the deck property that set it. */
+struct FieldProperty {
+    const char *field;
+    const char *property;
+};
+
+const FieldProperty FIELD_PROPERTIES[] = {
+    {"loading_stiffness", "eepaLoadingStiffness"},
+    {"unloading_stiffness", "eepaUnloadingStiffness"},
+    {"adhesion_stiffness", "eepaAdhesionStiffness"},
+    {"overlap_exponent", "eepaOverlapExponent"},
+    {"adhesion_exponent", "eepaAdhesionExponent"},
+    {"pull_off_force", "eepaPullOffForce"},
+    {"tangential_stiffness_ratio", "eepaTangentialStiffnessRatio"},
+    {"restitution", "coefficientRestitution"},
+    {"rolling_friction", "coefficientRollingFriction"},
+    {"friction", "coefficientFriction"},
+};
+
+bool is_word_char(char c)
+{
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
+}
+
+/* Position of `word` in `text` as a whole identifier, or npos. */
+size_t find_word(const std::string &text, const char *word)
+{
+    const size_t len = std::strlen(word);
+    for (size_t at = text.find(word); at != std::string::npos; at = text.find(word, at + 1)) {
+        const bool starts = at == 0 || !is_word_char(text[at - 1]);
+        const bool ends = at + len >= text.size() || !is_word_char(text[at + len]);
+        if (starts && ends) return at;
+    }
+    return std::string::npos;
+}
+
+/* The deck property a validation message is about: the field it names first. */
+const char *property_named_in(const std::string &message)
+{
+    const char *property = NULL;
+    size_t first = std::string::npos;
+    for (size_t k = 0; k < sizeof(FIELD_PROPERTIES) / sizeof(FIELD_PROPERTIES[0]); k++) {
+        const size_t at = find_word(message, FIELD_PROPERTIES[k].field);
+        if (at < first) {
+            first = at;
+            property = FIELD_PROPERTIES[k].property;
+        }
+    }
+    return property;
+}
+
+bool library_announced = false;
+
+} // namespace
+
+void check_library(LAMMPS_NS::LAMMPS *lmp)
+{
+    const uint32_t library_abi = eepa_abi_version();
+    if (library_abi != EEPA_ABI_VERSION) {
+        std::ostringstream message;
+        message << "eepa: the contact-law library has ABI version " << library_abi
+                << " but this LIGGGHTS plugin was built against eepa.h ABI version "
+                << EEPA_ABI_VERSION << " (" << eepa_version()
+                << "): rebuild the plugin (cargo build --release -p eepa-liggghts)";
+        lmp->error->all(FLERR, message.str().c_str());
+    }
+    if (!library_announced) {
+        library_announced = true;
+        if (lmp->comm->me == 0) {
+            if (lmp->screen)
+                fprintf(lmp->screen, "eepa: LIGGGHTS plugin, contact law %s (ABI %u)\n", eepa_version(), library_abi);
+            if (lmp->logfile)
+                fprintf(lmp->logfile, "eepa: LIGGGHTS plugin, contact law %s (ABI %u)\n", eepa_version(), library_abi);
+        }
+    }
+}
+
+void PreparedTable::resize(int max_type)
+{
+    stride_ = max_type + 1;
+    eepa_prepared unprepared;
+    std::memset(&unprepared, 0, sizeof(unprepared));
+    table_.assign(static_cast<size_t>(stride_) * stride_, unprepared);
+}
+
+void PreparedTable::prepare(LAMMPS_NS::LAMMPS *lmp, const char *model, int itype, int jtype,
+                            const eepa_params &params)
+{
+    eepa_prepared &slot = table_[itype * stride_ + jtype];
+    const int32_t status = eepa_prepare(&params, &slot);
+    if (status == EEPA_OK) return;
+
+    const std::string detail = eepa_last_error();
+    const char *property = property_named_in(detail);
+    std::ostringstream message;
+    message << "eepa (" << model << "): type pair " << itype << " " << jtype << ": ";
+    if (property)
+        message << "property " << property << ": ";
+    message << (detail.empty() ? eepa_status_message(status) : detail.c_str());
+    lmp->error->all(FLERR, message.str().c_str());
+}
+
+void contact_failed(LAMMPS_NS::LAMMPS *lmp, const char *model, int32_t status, int itype, int jtype)
+{
+    const std::string detail = eepa_last_error();
+    std::ostringstream message;
+    message << "eepa (" << model << "): the law refused a contact between types " << itype
+            << " and " << jtype << ": " << (detail.empty() ? eepa_status_message(status) : detail.c_str());
+    lmp->error->one(FLERR, message.str().c_str());
+}
+
+} // namespace EepaShim
