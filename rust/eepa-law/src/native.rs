@@ -146,6 +146,16 @@ pub struct EdinburghStiffness {
     pub limit_force: bool,
 }
 
+impl EdinburghStiffness {
+    /// γn = sqrt(4 m* kn / (1 + (π / ln e)²)), kg/s, as LIGGGHTS computes it per contact
+    /// (π/0 = ∞ gives 0 for e = 1). It depends only on the pair, so engines may cache it.
+    #[inline(always)]
+    pub fn damping(&self, effective_mass: f64) -> f64 {
+        let ratio = std::f64::consts::PI / self.log_restitution;
+        (4.0 * effective_mass * self.k1 / (1.0 + ratio * ratio)).sqrt()
+    }
+}
+
 /// The `fixKc on` branch of normal_model_edinburgh_stiffness.h. `max_overlap` is the history
 /// value `deltaMax`, m. The exponents n (`overlapExponent`) and χ (`adhesionExponent`) come in
 /// as `E` (see [`crate::with_shape`]); `Linear` is LIGGGHTS' pow(δ, 1) = δ exactly.
@@ -158,12 +168,22 @@ pub fn edinburgh_stiffness<E: Exponents>(
     effective_mass: f64,
     max_overlap: &mut f64,
 ) -> NativeNormal {
+    edinburgh_stiffness_damped(exponents, p, overlap, normal_velocity, p.damping(effective_mass), max_overlap)
+}
+
+/// [`edinburgh_stiffness`] with γn (`p.damping(m*)`) given.
+#[inline(always)]
+pub fn edinburgh_stiffness_damped<E: Exponents>(
+    exponents: E,
+    p: &EdinburghStiffness,
+    overlap: f64,
+    normal_velocity: f64,
+    gamman: f64,
+    max_overlap: &mut f64,
+) -> NativeNormal {
     let kn = p.k1;
     let k1 = kn;
     let k2 = kn * p.unloading_ratio;
-    let ratio = std::f64::consts::PI / p.log_restitution;
-    // sqrt(4 m* kn / (1 + (π/ln e)²)): π/0 = ∞ gives 0 for e = 1, as in LIGGGHTS.
-    let gamman = (4.0 * effective_mass * kn / (1.0 + ratio * ratio)).sqrt();
     let gammat = if p.tangential_damping { gamman } else { 0.0 };
     let kadh = p.adhesion_ratio * kn;
 
@@ -288,6 +308,60 @@ impl SubModels {
     }
 }
 
+/// `tangential history` (tangential_model_history.h), as [`tangential::history_spring`] but
+/// without the square root of |shear| while the spring clearly sticks (kt² |s|² below
+/// (1 − 1e-12) of the squared limit): the sticking branch does not use |s|, and the margin
+/// keeps every decision where LIGGGHTS' kt |s| > μ|Fn| takes it, so the result is the same.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub fn history_spring(
+    shear: &mut Vec3,
+    en: Vec3,
+    vtr: Vec3,
+    dt: f64,
+    kt: f64,
+    gammat: f64,
+    friction_limit: f64,
+    update: bool,
+) -> Tangential {
+    if update {
+        shear[0] += vtr[0] * dt;
+        shear[1] += vtr[1] * dt;
+        shear[2] += vtr[2] * dt;
+        let along = shear[0] * en[0] + shear[1] * en[1] + shear[2] * en[2];
+        shear[0] -= along * en[0];
+        shear[1] -= along * en[1];
+        shear[2] -= along * en[2];
+    }
+    let shear_sq = shear[0] * shear[0] + shear[1] * shear[1] + shear[2] * shear[2];
+    let clearly_sticking = kt * kt * shear_sq < friction_limit * friction_limit * (1.0 - 1e-12);
+    if clearly_sticking {
+        let force = [
+            -(kt * shear[0]) - gammat * vtr[0],
+            -(kt * shear[1]) - gammat * vtr[1],
+            -(kt * shear[2]) - gammat * vtr[2],
+        ];
+        return Tangential { force, sliding: false };
+    }
+    tangential::history_spring(shear, en, vtr, 0.0, kt, gammat, friction_limit, false).then_update(shear, kt, update)
+}
+
+trait ThenUpdate {
+    fn then_update(self, shear: &mut Vec3, kt: f64, update: bool) -> Tangential;
+}
+
+impl ThenUpdate for Tangential {
+    /// The sliding branch's spring shortening, done here because the shear was already
+    /// advanced (the call above ran with `update` off and dt 0).
+    #[inline(always)]
+    fn then_update(self, shear: &mut Vec3, kt: f64, update: bool) -> Tangential {
+        if self.sliding && update && (shear[0] * shear[0] + shear[1] * shear[1] + shear[2] * shear[2]).sqrt() != 0.0 {
+            *shear = [-self.force[0] / kt, -self.force[1] / kt, -self.force[2] / kt];
+        }
+        self
+    }
+}
+
 #[inline(always)]
 fn tangential_force(models: &SubModels, normal: &NativeNormal, kin: &Kinematics, dt: f64, history: &mut [f64], update: bool) -> Tangential {
     let friction_limit = models.friction * normal.friction_normal_force.abs();
@@ -295,7 +369,7 @@ fn tangential_force(models: &SubModels, normal: &NativeNormal, kin: &Kinematics,
         Tangent::Off => Tangential { force: [0.0; 3], sliding: false },
         Tangent::History => {
             let shear: &mut Vec3 = (&mut history[0..3]).try_into().expect("history holds the shear");
-            tangential::history_spring(shear, kin.en, kin.tangential_velocity, dt, normal.kt, normal.gammat, friction_limit, update)
+            history_spring(shear, kin.en, kin.tangential_velocity, dt, normal.kt, normal.gammat, friction_limit, update)
         }
         Tangent::NoHistory => tangential::viscous(kin.tangential_velocity, normal.gammat, friction_limit),
     }
@@ -314,10 +388,27 @@ pub fn finish_pair(
     history: &mut [f64],
     update: bool,
 ) -> ContactForces {
+    let reff = rolling::effective_radius(bodies.radius_i, Some(bodies.radius_j));
+    finish_pair_with_radius(models, normal, kin, bodies, reff, dt, history, update)
+}
+
+/// [`finish_pair`] with the rolling lever arm R* = RiRj/(Ri+Rj) given (engines cache it).
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub fn finish_pair_with_radius(
+    models: &SubModels,
+    normal: &NativeNormal,
+    kin: &Kinematics,
+    bodies: &Bodies,
+    effective_radius: f64,
+    dt: f64,
+    history: &mut [f64],
+    update: bool,
+) -> ContactForces {
     let tangential = tangential_force(models, normal, kin, dt, history, update);
     let relative_spin =
         [bodies.omega_i[0] - bodies.omega_j[0], bodies.omega_i[1] - bodies.omega_j[1], bodies.omega_i[2] - bodies.omega_j[2]];
-    let reff = || rolling::effective_radius(bodies.radius_i, Some(bodies.radius_j));
+    let reff = || effective_radius;
     let rolling = match models.rolling {
         RollingModel::Off => RollingTorque::default(),
         RollingModel::Cdt => rolling::cdt(kin.en, relative_spin, normal.kn, kin.overlap, reff(), models.rolling_friction),
@@ -337,6 +428,7 @@ pub fn finish_pair(
     assemble(kin, normal.as_normal_force(normal.force), tangential, rolling)
 }
 
+#[allow(clippy::neg_cmp_op_on_partial_ord)]
 /// `rolling_friction cdt` at a wall, in rolling_model_cdt.h's wall order:
 /// r = μr (kn δ) ŵ R, with w = LIGGGHTS' contact spin `wr`, torsion removed.
 #[inline(always)]
@@ -358,6 +450,7 @@ pub fn cdt_wall(en: Vec3, contact_spin: Vec3, kn: f64, overlap: f64, radius: f64
 
 /// Tangential force and rolling torque of a sphere at a wall (area ratio 1, as for primitive
 /// and mesh walls in LIGGGHTS 3.8). `torque_j` of the result is zero.
+#[allow(clippy::too_many_arguments)]
 #[inline(always)]
 pub fn finish_wall(
     models: &SubModels,
@@ -476,6 +569,28 @@ mod tests {
         let gamman = 2e-6 * 10.0;
         assert_eq!(n.gamman, gamman);
         assert_eq!(n.force, -gamman * -0.1 + 1e3 * 1e-5);
+    }
+
+    #[test]
+    fn fast_history_spring_equals_the_reference() {
+        // Sticking, sliding, zero friction, and the sliding boundary.
+        let en = [0.0, 0.6, 0.8];
+        let cases = [
+            ([1e-6, -2e-6, 1.5e-6], [0.01, -0.02, 0.005], 1e3, 0.5, 1.0),
+            ([1e-4, -2e-4, 1.5e-4], [0.01, -0.02, 0.005], 1e3, 0.5, 1e-3),
+            ([1e-6, 0.0, 0.0], [0.0; 3], 1e3, 0.5, 0.0),
+            ([0.0; 3], [0.0; 3], 1e3, 0.5, 0.0),
+            ([1e-6, 0.0, 0.0], [0.0; 3], 1e3, 0.0, 1e-3),
+        ];
+        for (shear0, vtr, kt, gammat, limit) in cases {
+            for update in [false, true] {
+                let (mut a, mut b) = (shear0, shear0);
+                let ta = history_spring(&mut a, en, vtr, 1e-6, kt, gammat, limit, update);
+                let tb = tangential::history_spring(&mut b, en, vtr, 1e-6, kt, gammat, limit, update);
+                assert_eq!(ta, tb, "{shear0:?} {limit}");
+                assert_eq!(a, b);
+            }
+        }
     }
 
     #[test]

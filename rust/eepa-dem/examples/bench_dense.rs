@@ -1,0 +1,193 @@
+//! Side-by-side throughput of eepa-dem and LIGGGHTS 3.8 on a dense 2,500-sphere packing
+//! (the paper's consolidation-stage material: edinburgh/stiffness fixKc on, tangential
+//! history, rolling_friction cdt, Hertz walls, dt 1e-6 s).
+//!
+//! ```text
+//! cargo run --release -p eepa-dem --example bench_dense -- [--settle N] [--steps M] [--repeat K]
+//! ```
+//!
+//! 1. A loose random fill in a 6.5 mm cylinder settles under gravity for N steps (eepa-dem).
+//! 2. The settled positions become a deck both engines run: `run 1000` to set up and warm up,
+//!    then `run M`, whose LIGGGHTS-style "Loop time" is read.
+//! 3. Each engine runs K times (eepa-dem with 1 and 2 threads); the fastest run counts, to be
+//!    robust against other load on the machine (the load average is printed).
+//!
+//! Prints particle-steps/s for each engine and the ratios.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+const MATERIALS: &str = "\
+fix m1 all property/global youngsModulus peratomtype 2.6e10 2.6e10
+fix m2 all property/global poissonsRatio peratomtype 0.3 0.3
+fix m3 all property/global coefficientRestitution peratomtypepair 2 0.5 0.5 0.5 0.5
+fix m4 all property/global coefficientFriction peratomtypepair 2 0.7 0.4 0.4 0.4
+fix m5 all property/global coefficientRollingFriction peratomtypepair 2 0.85 0.0 0.0 0.0
+fix m6 all property/global LoadingStiffness peratomtypepair 2 1000 1000 1000 1000
+fix m7 all property/global UnloadingStiffness peratomtypepair 2 25 25 25 25
+fix m8 all property/global coefficientAdhesionStiffness peratomtypepair 2 0.6 0.6 0.6 0.6
+fix m9 all property/global overlapExponent scalar 1
+fix m10 all property/global adhesionExponent scalar 1
+fix m11 all property/global pullOffForce peratomtypepair 2 0 0 0 0
+fix m12 all property/global surfaceEnergy peratomtypepair 2 0 0 0 0
+pair_style gran model edinburgh/stiffness tangential history rolling_friction cdt fixKc on limitForce off
+pair_coeff * *
+fix base all wall/gran model hertz tangential history primitive type 2 zplane 0.0
+fix tube all wall/gran model hertz tangential history primitive type 2 zcylinder 0.0065 0 0
+";
+
+fn head(top: f64) -> String {
+    format!(
+        "atom_style granular\natom_modify map array\nboundary m m m\nnewton off\ncommunicate single vel yes\n\
+         units si\nhard_particles yes\nregion domain block -0.0068 0.0068 -0.0068 0.0068 -0.0005 {top:.6} units box\n\
+         create_box 2 domain\nneighbor 0.0002 bin\nneigh_modify delay 0\ntimestep 1e-6\n{MATERIALS}"
+    )
+}
+
+fn tail() -> &'static str {
+    "set type 1 diameter 0.001 density 4350\nfix grav all gravity 9.81 vector 0 0 -1\nfix integr all nve/sphere\n\
+     thermo_style custom step atoms ke\nthermo 1000\nthermo_modify lost ignore norm no\n"
+}
+
+/// A loose random fill: non-overlapping spheres with 5 % gaps in the cylinder, falling.
+fn fill_deck(settle: u32, dump: &str) -> String {
+    let mut seed = 2024u64;
+    let mut rnd = || {
+        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut pos: Vec<[f64; 3]> = Vec::new();
+    let r_max = 6.5e-3 - 0.55e-3;
+    let mut z = 0.6e-3;
+    while pos.len() < 2500 {
+        for _ in 0..4000 {
+            if pos.len() >= 2500 {
+                break;
+            }
+            let (x, y) = ((rnd() - 0.5) * 2.0 * r_max, (rnd() - 0.5) * 2.0 * r_max);
+            let zz = z + rnd() * 1.5e-3;
+            if x * x + y * y > r_max * r_max {
+                continue;
+            }
+            if pos.iter().all(|p| (p[0] - x).powi(2) + (p[1] - y).powi(2) + (p[2] - zz).powi(2) > (1.05e-3f64).powi(2)) {
+                pos.push([x, y, zz]);
+            }
+        }
+        z += 1.5e-3;
+    }
+    let mut s = head(z + 2e-3);
+    for p in &pos {
+        s.push_str(&format!("create_atoms 1 single {:.9e} {:.9e} {:.9e} units box\n", p[0], p[1], p[2]));
+    }
+    s.push_str(tail());
+    s.push_str(&format!("velocity all set 0 0 -0.3 units box\ndump d all custom {settle} {dump} id x y z\nrun {settle}\n"));
+    s
+}
+
+/// The bench deck: the settled positions, then a warm-up run and the measured run.
+fn bench_deck(positions: &[[f64; 3]], steps: u32) -> String {
+    let top = positions.iter().map(|p| p[2]).fold(0.0, f64::max) + 2e-3;
+    let mut s = head(top);
+    for p in positions {
+        s.push_str(&format!("create_atoms 1 single {:.12e} {:.12e} {:.12e} units box\n", p[0], p[1], p[2]));
+    }
+    s.push_str(tail());
+    s.push_str(&format!("run 1000\nrun {steps}\n"));
+    s
+}
+
+fn last_positions(dump: &Path) -> Vec<[f64; 3]> {
+    let text = std::fs::read_to_string(dump).expect("read the settle dump");
+    let start = text.rfind("ITEM: ATOMS").expect("a snapshot");
+    text[start..]
+        .lines()
+        .skip(1)
+        .filter_map(|l| {
+            let v: Vec<f64> = l.split_whitespace().filter_map(|w| w.parse().ok()).collect();
+            (v.len() == 4).then(|| [v[1], v[2], v[3]])
+        })
+        .collect()
+}
+
+/// The "Loop time of X" of the last run in a log.
+fn loop_time(log: &Path) -> Option<f64> {
+    let text = std::fs::read_to_string(log).ok()?;
+    text.lines().rfind(|l| l.starts_with("Loop time of"))?.split_whitespace().nth(3)?.parse().ok()
+}
+
+fn contacts(log: &Path) -> Option<String> {
+    let text = std::fs::read_to_string(log).ok()?;
+    text.lines().rfind(|l| l.starts_with("Particle-particle contacts")).map(String::from)
+}
+
+fn main() {
+    let mut settle = 120_000u32;
+    let mut steps = 10_000u32;
+    let mut repeat = 3u32;
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let mut i = 0;
+    while i < args.len() {
+        let value = || args.get(i + 1).and_then(|v| v.parse().ok()).expect("a number after the flag");
+        match args[i].as_str() {
+            "--settle" => settle = value(),
+            "--steps" => steps = value(),
+            "--repeat" => repeat = value(),
+            other => panic!("unknown argument {other} (--settle N --steps M --repeat K)"),
+        }
+        i += 2;
+    }
+    let exe = std::env::current_exe().unwrap();
+    let dem: PathBuf = exe.parent().unwrap().parent().unwrap().join("eepa-dem");
+    assert!(dem.exists(), "build the binary first: cargo build --release -p eepa-dem ({})", dem.display());
+    let dir = std::env::temp_dir().join("eepa-bench-dense");
+    std::fs::create_dir_all(&dir).unwrap();
+
+    let packing = dir.join(format!("packing-{settle}.dump"));
+    if !packing.exists() {
+        eprintln!("settling a random fill for {settle} steps (once; cached in {})", packing.display());
+        std::fs::write(dir.join("in.fill"), fill_deck(settle, "settle.dump")).unwrap();
+        let ok = Command::new(&dem).args(["-in", "in.fill", "-log", "log.fill", "-screen", "none"]).current_dir(&dir).status().unwrap();
+        assert!(ok.success(), "the fill run failed, see {}", dir.join("log.fill").display());
+        std::fs::rename(dir.join("settle.dump"), &packing).unwrap();
+    }
+    let positions = last_positions(&packing);
+    std::fs::write(dir.join("in.bench"), bench_deck(&positions, steps)).unwrap();
+    let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
+    println!("dense deck: {} spheres, {steps} measured steps, best of {repeat}; load average {}", positions.len(), load.trim());
+
+    let mut results: Vec<(String, f64)> = Vec::new();
+    let have_liggghts = Command::new("sh").args(["-c", "command -v liggghts"]).output().map(|o| o.status.success()).unwrap_or(false);
+    let mut engines: Vec<(String, Command)> = Vec::new();
+    if have_liggghts {
+        let mut c = Command::new("liggghts");
+        c.args(["-in", "in.bench", "-screen", "/dev/null", "-log", "log.liggghts"]);
+        engines.push(("LIGGGHTS 3.8 (1 core)".into(), c));
+    } else {
+        println!("liggghts not found: install with: apt-get install -y --no-install-recommends liggghts libliggghts-dev libopenmpi-dev");
+    }
+    for threads in ["1", "2"] {
+        let mut c = Command::new(&dem);
+        c.env("RAYON_NUM_THREADS", threads).args(["-in", "in.bench", "-screen", "none", "-log", &format!("log.dem{threads}")]);
+        engines.push((format!("eepa-dem ({threads} thread{})", if threads == "1" { "" } else { "s" }), c));
+    }
+    for (name, mut cmd) in engines {
+        let log = if name.starts_with("LIGGGHTS") { "log.liggghts".to_string() } else { format!("log.dem{}", &name[10..11]) };
+        let mut best = f64::INFINITY;
+        for _ in 0..repeat {
+            let ok = cmd.current_dir(&dir).output().unwrap().status.success();
+            assert!(ok, "{name} failed, see {}", dir.join(&log).display());
+            best = best.min(loop_time(&dir.join(&log)).expect("a Loop time line"));
+        }
+        let rate = positions.len() as f64 * steps as f64 / best;
+        println!("{name:24} {best:8.3} s  {rate:.3e} particle-steps/s");
+        if let Some(c) = contacts(&dir.join(&log)) {
+            println!("{:24} {c}", "");
+        }
+        results.push((name, rate));
+    }
+    if let Some((_, base)) = results.iter().find(|(n, _)| n.starts_with("LIGGGHTS")).cloned() {
+        for (name, rate) in results.iter().filter(|(n, _)| !n.starts_with("LIGGGHTS")) {
+            println!("{name} / LIGGGHTS = {:.2}", rate / base);
+        }
+    }
+}

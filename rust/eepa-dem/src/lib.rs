@@ -1,0 +1,20 @@
+//! # eepa-dem
+//!
+//! A DEM mini-solver that runs LIGGGHTS 3.8 granular decks (`eepa-dem -in DECK`) with the
+//! project's contact law and LIGGGHTS' own native models, and writes what LIGGGHTS would.
+//!
+//! Module map, in the order data flows (see DESIGN.md):
+//! - the deck front end is the `eepa-deck` crate; [`engine`] is its host: the command table,
+//!   one row per deck command, and what formulas see of the engine;
+//! - [`scene`]: particles, regions, properties, contact-model resolution, walls, meshes, fixes;
+//! - [`step`]: one time step — neighbour list, contact history, forces, integration;
+//! - [`output`]: thermo, computes, dumps, the screen and log streams.
+
+#![allow(clippy::neg_cmp_op_on_partial_ord, clippy::too_many_arguments)]
+
+pub mod engine;
+pub mod output;
+pub mod scene;
+pub mod step;
+
+pub use engine::Engine;

@@ -1,0 +1,70 @@
+//! `eepa-dem -in DECK [-var NAME VALUE ...] [-log FILE|none] [-screen FILE|none] [-echo STYLE]`:
+//! run a LIGGGHTS deck with the mini-solver. Exit status 0 on success, 1 on a deck error (one
+//! line on stderr naming file, line, command and reason), 2 on a bad command line.
+
+use std::fs::File;
+use std::io::BufWriter;
+use std::process::ExitCode;
+
+use eepa_deck::{CommandLine, Interpreter, OutputTarget};
+use eepa_dem::output::Output;
+use eepa_dem::Engine;
+
+fn main() -> ExitCode {
+    let cli = match CommandLine::parse(std::env::args().skip(1)) {
+        Ok(cli) => cli,
+        Err(e) => {
+            eprintln!("{e}");
+            return ExitCode::from(2);
+        }
+    };
+    if cli.help {
+        println!("usage: eepa-dem -in DECK [-var NAME VALUE ...] [-log FILE|none] [-screen FILE|none] [-echo none|screen|log|both]");
+        return ExitCode::SUCCESS;
+    }
+    let mut out = Output::default();
+    match &cli.screen {
+        Some(OutputTarget::Disabled) => out.screen = None,
+        Some(OutputTarget::File(path)) => match File::create(path) {
+            Ok(f) => out.screen = Some(Box::new(BufWriter::new(f))),
+            Err(e) => {
+                eprintln!("ERROR: command line: cannot open screen file {}: {e}", path.display());
+                return ExitCode::from(2);
+            }
+        },
+        None => {}
+    }
+    let log_path = match &cli.log {
+        Some(OutputTarget::Disabled) => None,
+        Some(OutputTarget::File(path)) => Some(path.display().to_string()),
+        None => Some("log.liggghts".to_string()),
+    };
+    if let Some(path) = log_path {
+        if let Err(e) = out.open_log(&path, false) {
+            eprintln!("ERROR: command line: {e}");
+            return ExitCode::from(2);
+        }
+    }
+    let mut engine = Engine::new(out);
+    let mut interpreter = Interpreter::new();
+    if let Err(e) = cli.configure(&mut interpreter) {
+        eprintln!("{e}");
+        return ExitCode::from(2);
+    }
+    let Some(input) = cli.input.clone() else {
+        eprintln!("ERROR: command line: no deck given (use -in FILE)");
+        return ExitCode::from(2);
+    };
+    let result = interpreter.run_file(&input, &mut engine);
+    engine.out.flush();
+    match result {
+        Ok(_) => ExitCode::SUCCESS,
+        Err(e) => {
+            let line = e.to_string();
+            engine.out.line(&line);
+            engine.out.flush();
+            eprintln!("{line}");
+            ExitCode::from(1)
+        }
+    }
+}

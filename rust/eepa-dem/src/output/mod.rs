@@ -1,0 +1,94 @@
+//! What a run writes: the screen and log streams (LIGGGHTS' `-screen`, `-log`, `-echo`), thermo
+//! lines, computes, dumps.
+
+pub mod cformat;
+pub mod compute;
+pub mod dump;
+pub mod thermo;
+
+use std::fs::File;
+use std::io::{BufWriter, Write};
+
+/// The screen and the log file. Lines are written whole and flushed at the end of each run
+/// and on errors, so an interrupted run leaves complete lines.
+pub struct Output {
+    pub screen: Option<Box<dyn Write>>,
+    pub log: Option<BufWriter<File>>,
+    /// `-echo screen|both`: commands are echoed to the screen.
+    pub echo_screen: bool,
+    /// `-echo log|both` (LIGGGHTS' default: log).
+    pub echo_log: bool,
+}
+
+impl Default for Output {
+    fn default() -> Self {
+        Output { screen: Some(Box::new(std::io::stdout())), log: None, echo_screen: false, echo_log: true }
+    }
+}
+
+impl Output {
+    /// No screen, no log (tests).
+    pub fn silent() -> Self {
+        Output { screen: None, log: None, echo_screen: false, echo_log: false }
+    }
+
+    /// Write `line` and a newline to the screen and the log.
+    pub fn line(&mut self, line: &str) {
+        if let Some(s) = self.screen.as_mut() {
+            let _ = writeln!(s, "{line}");
+        }
+        if let Some(l) = self.log.as_mut() {
+            let _ = writeln!(l, "{line}");
+        }
+    }
+
+    /// Echo a deck command as LIGGGHTS does.
+    pub fn echo(&mut self, line: &str) {
+        if self.echo_screen {
+            if let Some(s) = self.screen.as_mut() {
+                let _ = writeln!(s, "{line}");
+            }
+        }
+        if self.echo_log {
+            if let Some(l) = self.log.as_mut() {
+                let _ = writeln!(l, "{line}");
+            }
+        }
+    }
+
+    /// A warning: screen, log and stderr when there is no screen.
+    pub fn warning(&mut self, message: &str) {
+        let line = format!("WARNING: {message}");
+        if self.screen.is_none() {
+            eprintln!("{line}");
+        }
+        self.line(&line);
+    }
+
+    pub fn flush(&mut self) {
+        if let Some(s) = self.screen.as_mut() {
+            let _ = s.flush();
+        }
+        if let Some(l) = self.log.as_mut() {
+            let _ = l.flush();
+        }
+    }
+
+    /// Open (truncate) the log file; `none` closes it.
+    pub fn open_log(&mut self, path: &str, append: bool) -> Result<(), String> {
+        self.flush();
+        if path == "none" {
+            self.log = None;
+            return Ok(());
+        }
+        let file = std::fs::OpenOptions::new()
+            .create(true)
+            .write(true)
+            .append(append)
+            .truncate(!append)
+            .open(path)
+            .map_err(|e| format!("cannot open log file '{path}': {e}"))?;
+        self.log = Some(BufWriter::new(file));
+        Ok(())
+    }
+}

@@ -1,0 +1,722 @@
+//! Triangle meshes of `fix ID all mesh/surface[/stress] file F.stl type N [scale s]
+//! [move x y z] [reference_point x y z]` (ASCII STL), with LIGGGHTS' geometry:
+//!
+//! - per-triangle edge vectors, lengths, normal, edge normals and obtuse corner as
+//!   surface_mesh_I.h computes them at import (translation does not change them; scaling
+//!   scales the lengths only);
+//! - mesh topology: an edge shared by two triangles is active on one of them only (the higher
+//!   ID), or on neither when they are coplanar; a corner is active on one triangle only (the
+//!   highest ID around it), and on none when two of its edges are colinear or none is active;
+//! - the sphere–triangle contact of tri_mesh_I.h (`resolveTriSphereContactBary`): face, edge or
+//!   corner by barycentric sign, with inactive edges and corners skipped, so a sphere touching
+//!   a shared edge or corner gets one contact;
+//! - the global force/torque of `mesh/surface/stress` (mesh_module_stress.cpp): force 1–3,
+//!   torque 4–6 about the reference point, reference point 7–9, which moves with the mesh.
+
+use eepa_law::Vec3;
+
+/// LIGGGHTS' SMALL_TRIMESH.
+const SMALL: f64 = 1e-10;
+/// LIGGGHTS' LARGE_TRIMESH: the gap reported for a contact on an inactive edge or corner.
+pub const LARGE: f64 = 1e6;
+/// Default node-matching precision (EPSILON_PRECISION), m.
+pub const DEFAULT_PRECISION: f64 = 1e-8;
+/// Default coplanarity threshold: |n1·n2| ≥ 1 − 1e-5.
+const CURVATURE: f64 = 1.0 - 1e-5;
+
+#[inline(always)]
+fn sub(a: Vec3, b: Vec3) -> Vec3 {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+#[inline(always)]
+fn dot(a: Vec3, b: Vec3) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+#[inline(always)]
+fn cross(a: Vec3, b: Vec3) -> Vec3 {
+    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+}
+#[inline(always)]
+fn mag(a: Vec3) -> f64 {
+    (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt()
+}
+#[inline(always)]
+fn div(a: Vec3, s: f64) -> Vec3 {
+    [a[0] / s, a[1] / s, a[2] / s]
+}
+
+/// One triangle and the quantities LIGGGHTS keeps for it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Triangle {
+    /// Nodes, m.
+    pub node: [Vec3; 3],
+    /// Mean of the nodes, m.
+    pub center: Vec3,
+    /// Unit vector from node k to node k+1.
+    pub edge_vec: [Vec3; 3],
+    /// Length of edge k, m.
+    pub edge_len: [f64; 3],
+    /// Unit normal, edge_vec[0] × edge_vec[1].
+    pub normal: Vec3,
+    /// Unit in-plane normal of edge k (edge_vec × normal), outwards.
+    pub edge_norm: [Vec3; 3],
+    /// Corner with an obtuse angle, if any.
+    pub obtuse: Option<usize>,
+    /// Bounding radius about the center, m.
+    pub r_bound: f64,
+    pub edge_active: [bool; 3],
+    pub corner_active: [bool; 3],
+    /// Triangles sharing an edge with this one (indices), in the order found.
+    pub neighbours: Vec<usize>,
+    /// STL line where the facet starts.
+    pub line: usize,
+}
+
+impl Triangle {
+    fn new(node: [Vec3; 3], line: usize) -> Triangle {
+        let mut center = [0.0; 3];
+        for n in &node {
+            center = [n[0] + center[0], n[1] + center[1], n[2] + center[2]];
+        }
+        let center = div(center, 3.0);
+        let r_bound = node.iter().map(|n| mag(sub(center, *n))).fold(0.0, f64::max);
+        let mut edge_vec = [[0.0; 3]; 3];
+        let mut edge_len = [0.0; 3];
+        for i in 0..3 {
+            let v = sub(node[(i + 1) % 3], node[i]);
+            edge_len[i] = mag(v);
+            edge_vec[i] = div(v, edge_len[i]);
+        }
+        let mut normal = cross(edge_vec[0], edge_vec[1]);
+        if mag(normal) < 1e-15 {
+            normal = cross(edge_vec[1], edge_vec[2]);
+        }
+        let normal = div(normal, mag(normal));
+        let mut edge_norm = [[0.0; 3]; 3];
+        for i in 0..3 {
+            let e = cross(edge_vec[i], normal);
+            edge_norm[i] = if mag(e) < 1e-15 { edge_vec[(i + 1) % 3] } else { div(e, mag(e)) };
+        }
+        let mut obtuse = None;
+        for i in 0..3 {
+            if dot(edge_vec[i], edge_vec[(i + 2) % 3]) > 0.0 {
+                obtuse = Some(i);
+            }
+        }
+        Triangle {
+            node,
+            center,
+            edge_vec,
+            edge_len,
+            normal,
+            edge_norm,
+            obtuse,
+            r_bound,
+            edge_active: [true; 3],
+            corner_active: [true; 3],
+            neighbours: Vec::new(),
+            line,
+        }
+    }
+
+    fn recompute_bounds(&mut self) {
+        let mut center = [0.0; 3];
+        for n in &self.node {
+            center = [n[0] + center[0], n[1] + center[1], n[2] + center[2]];
+        }
+        self.center = div(center, 3.0);
+        self.r_bound = self.node.iter().map(|n| mag(sub(self.center, *n))).fold(0.0, f64::max);
+    }
+
+    /// Area, m² (LIGGGHTS' calcArea).
+    pub fn area(&self) -> f64 {
+        0.5 * mag(cross(self.edge_vec[0], self.edge_vec[1])) * self.edge_len[0] * self.edge_len[1]
+    }
+}
+
+/// Where a sphere touches a triangle.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TriContact {
+    /// Distance to the nearest point minus the sphere radius, m (≤ 0: overlapping);
+    /// [`LARGE`] for a contact on an inactive edge or corner.
+    pub gap: f64,
+    /// From the sphere's centre to the nearest point, m.
+    pub delta: Vec3,
+    /// Barycentric coordinates of the nearest point.
+    pub bary: [f64; 3],
+    /// LIGGGHTS' barySign: 7 for a face contact.
+    pub bary_sign: u8,
+}
+
+/// A mesh and its `mesh/surface/stress` accumulators.
+#[derive(Clone, Debug)]
+pub struct Mesh {
+    /// ID of the fix that owns it.
+    pub fix_id: String,
+    /// `type N`: the atom type its material is read at.
+    pub wall_type: u32,
+    pub tris: Vec<Triangle>,
+    /// Node-matching precision, m.
+    pub precision: f64,
+    /// A `move/mesh` moves this mesh (its nodes are checked for neighbour rebuilds).
+    pub moving: bool,
+    /// Velocity of every node this step, m/s (a linear `move/mesh`); `None` while at rest —
+    /// also during a run's set-up, where LIGGGHTS' fix move/mesh zeroes the node velocities.
+    pub velocity: Option<Vec3>,
+    /// Nodes at the last neighbour build, to trigger the next.
+    pub nodes_at_build: Vec<[Vec3; 3]>,
+    /// `mesh/surface/stress`: track force and torque.
+    pub stress: bool,
+    /// Reference point of the torque, m; moves with the mesh.
+    pub reference_point: Vec3,
+    /// Sum of the forces particles exert on the mesh this step, N.
+    pub force: Vec3,
+    /// Their torque about the reference point, N m.
+    pub torque: Vec3,
+    force_old: Vec3,
+    torque_old: Vec3,
+    /// `force`/`torque` are complete for this step (after final_integrate).
+    updated: bool,
+}
+
+impl Mesh {
+    /// Read an ASCII STL file.
+    pub fn read_stl(path: &str, fix_id: &str, wall_type: u32) -> Result<Mesh, String> {
+        let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read STL file '{path}': {e}"))?;
+        if !text.trim_start().starts_with("solid") {
+            return Err(format!("STL file '{path}' is not ASCII STL (binary STL is not supported)"));
+        }
+        let mut tris = Vec::new();
+        let mut vertices: Vec<Vec3> = Vec::new();
+        let mut facet_line = 0;
+        let mut in_facet = false;
+        for (k, line) in text.lines().enumerate() {
+            let words: Vec<&str> = line.split_whitespace().collect();
+            let lineno = k + 1;
+            match words.first().copied() {
+                Some("facet") => {
+                    if in_facet {
+                        return Err(format!("{path}:{lineno}: new facet begins without closing the prior one"));
+                    }
+                    in_facet = true;
+                    facet_line = lineno;
+                    vertices.clear();
+                }
+                Some("vertex") => {
+                    if words.len() < 4 || !in_facet {
+                        return Err(format!("{path}:{lineno}: malformed vertex"));
+                    }
+                    let mut v = [0.0; 3];
+                    for d in 0..3 {
+                        v[d] = words[1 + d].parse::<f64>().map_err(|_| format!("{path}:{lineno}: bad number '{}'", words[1 + d]))?;
+                    }
+                    vertices.push(v);
+                }
+                Some("endfacet") => {
+                    if vertices.len() != 3 {
+                        return Err(format!("{path}:{lineno}: facet has {} vertices (only triangles are supported)", vertices.len()));
+                    }
+                    in_facet = false;
+                    tris.push(Triangle::new([vertices[0], vertices[1], vertices[2]], facet_line));
+                }
+                _ => {}
+            }
+        }
+        if tris.is_empty() {
+            return Err(format!("STL file '{path}' has no facets"));
+        }
+        Ok(Mesh {
+            fix_id: fix_id.to_string(),
+            wall_type,
+            tris,
+            precision: DEFAULT_PRECISION,
+            moving: false,
+            velocity: None,
+            nodes_at_build: Vec::new(),
+            stress: false,
+            reference_point: [0.0; 3],
+            force: [0.0; 3],
+            torque: [0.0; 3],
+            force_old: [0.0; 3],
+            torque_old: [0.0; 3],
+            updated: false,
+        })
+    }
+
+    /// `move dx dy dz` at load time, or one step of `move/mesh linear`.
+    pub fn translate(&mut self, d: Vec3) {
+        for t in &mut self.tris {
+            for n in &mut t.node {
+                *n = [n[0] + d[0], n[1] + d[1], n[2] + d[2]];
+            }
+            t.center = [t.center[0] + d[0], t.center[1] + d[1], t.center[2] + d[2]];
+        }
+    }
+
+    /// Load-time translation (LIGGGHTS recomputes the centres from the nodes).
+    pub fn translate_at_load(&mut self, d: Vec3) {
+        for t in &mut self.tris {
+            for n in &mut t.node {
+                *n = [n[0] + d[0], n[1] + d[1], n[2] + d[2]];
+            }
+            t.recompute_bounds();
+        }
+    }
+
+    /// `scale s` at load time.
+    pub fn scale(&mut self, s: f64) {
+        for t in &mut self.tris {
+            for n in &mut t.node {
+                *n = [n[0] * s, n[1] * s, n[2] * s];
+            }
+            for l in &mut t.edge_len {
+                *l *= s;
+            }
+            t.recompute_bounds();
+        }
+    }
+
+    fn nodes_equal(&self, a: Vec3, b: Vec3) -> bool {
+        (0..3).all(|d| comp_double(a[d], b[d], self.precision))
+    }
+
+    fn contains_node(&self, t: usize, p: Vec3) -> Option<usize> {
+        (0..3).find(|&k| self.nodes_equal(self.tris[t].node[k], p))
+    }
+
+    fn coplanar(&self, a: usize, b: usize) -> bool {
+        dot(self.tris[a].normal, self.tris[b].normal).abs() >= CURVATURE
+    }
+
+    /// Build the topology: neighbours, active edges and corners (surface_mesh_I.h).
+    pub fn build_topology(&mut self) {
+        let n = self.tris.len();
+        for t in &mut self.tris {
+            t.edge_active = [true; 3];
+            t.corner_active = [true; 3];
+            t.neighbours.clear();
+        }
+        for i in 0..n {
+            for j in 0..i {
+                let dc = sub(self.tris[i].center, self.tris[j].center);
+                let reach = self.tris[i].r_bound + self.tris[j].r_bound;
+                if dot(dc, dc) > reach * reach * (1.0 + 1e-12) + self.precision {
+                    continue;
+                }
+                if let Some((ie, je)) = self.shared_edge(i, j) {
+                    self.tris[i].neighbours.push(j);
+                    self.tris[j].neighbours.push(i);
+                    let coplanar = self.coplanar(i, j);
+                    if !coplanar || self.coplanar_overlap(i, ie, j, je) {
+                        // The lower ID loses the edge (i > j here).
+                        self.tris[i].edge_active[ie] = true;
+                        self.tris[j].edge_active[je] = false;
+                    } else {
+                        self.tris[i].edge_active[ie] = false;
+                        self.tris[j].edge_active[je] = false;
+                    }
+                }
+            }
+        }
+        for i in 0..n {
+            for k in 0..3 {
+                self.handle_corner(i, k);
+            }
+        }
+    }
+
+    /// The edges (of i, of j) two triangles share, if they share two nodes.
+    fn shared_edge(&self, i: usize, j: usize) -> Option<(usize, usize)> {
+        let mut found: Vec<(usize, usize)> = Vec::new();
+        for a in 0..3 {
+            for b in 0..3 {
+                if self.nodes_equal(self.tris[i].node[a], self.tris[j].node[b]) {
+                    found.push((a, b));
+                }
+            }
+        }
+        if found.len() < 2 {
+            return None;
+        }
+        let (i1, j1) = found[0];
+        let (i2, j2) = found[1];
+        let edge = |n1: usize, n2: usize| if n1 + n2 == 2 { 2 } else { n1.min(n2) };
+        Some((edge(i1, i2), edge(j1, j2)))
+    }
+
+    fn coplanar_overlap(&self, i: usize, ie: usize, j: usize, je: usize) -> bool {
+        let p_ref = self.tris[i].node[ie];
+        let n = self.tris[i].edge_norm[ie];
+        let vi = sub(self.tris[i].node[(ie + 2) % 3], p_ref);
+        let vj = sub(self.tris[j].node[(je + 2) % 3], p_ref);
+        dot(vi, n) * dot(vj, n) > 0.0
+    }
+
+    fn handle_corner(&mut self, t: usize, k: usize) {
+        let node = self.tris[t].node[k];
+        let mut visited = Vec::new();
+        let mut has_node = Vec::new();
+        let mut edges: Vec<Vec3> = Vec::new();
+        let mut ends: Vec<Vec3> = Vec::new();
+        let mut any_active = false;
+        self.check_node(t, node, &mut visited, &mut has_node, &mut edges, &mut ends, &mut any_active);
+        let max_id = has_node.iter().copied().max().unwrap_or(t);
+        let mut colinear = false;
+        for a in 0..edges.len() {
+            for b in a + 1..edges.len() {
+                if dot(edges[a], edges[b]).abs() > CURVATURE && !self.nodes_equal(ends[a], ends[b]) {
+                    colinear = true;
+                }
+            }
+        }
+        self.tris[t].corner_active[k] = !colinear && any_active && t == max_id;
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn check_node(
+        &self,
+        t: usize,
+        node: Vec3,
+        visited: &mut Vec<usize>,
+        has_node: &mut Vec<usize>,
+        edges: &mut Vec<Vec3>,
+        ends: &mut Vec<Vec3>,
+        any_active: &mut bool,
+    ) {
+        if visited.contains(&t) {
+            return;
+        }
+        visited.push(t);
+        let Some(k) = self.contains_node(t, node) else { return };
+        let tri = &self.tris[t];
+        has_node.push(t);
+        edges.push(tri.edge_vec[k]);
+        edges.push(tri.edge_vec[(k + 2) % 3]);
+        ends.push(tri.node[(k + 1) % 3]);
+        ends.push(tri.node[(k + 2) % 3]);
+        if tri.edge_active[k] || tri.edge_active[(k + 2) % 3] {
+            *any_active = true;
+        }
+        for &nb in &tri.neighbours {
+            self.check_node(nb, node, visited, has_node, edges, ends, any_active);
+        }
+    }
+
+    /// Whether triangles a and b are coplanar and neighbours or share a node
+    /// (`areCoplanarNodeNeighs`).
+    pub fn coplanar_node_neighbours(&self, a: usize, b: usize) -> bool {
+        let neighbours = self.tris[a].neighbours.contains(&b);
+        let shares_node = !neighbours && self.tris[b].node.iter().any(|&n| self.contains_node(a, n).is_some());
+        if !neighbours && !shares_node {
+            return false;
+        }
+        dot(self.tris[a].normal, self.tris[b].normal).abs() > CURVATURE
+    }
+
+    /// LIGGGHTS' `resolveTriSphereNeighbuild`: whether a sphere may touch triangle `t` before
+    /// the next rebuild.
+    pub fn is_near(&self, t: usize, centre: Vec3, radius: f64, skin: f64) -> bool {
+        let tri = &self.tris[t];
+        let max_dist = radius + skin;
+        if dot(tri.normal, sub(centre, tri.center)).abs() > max_dist {
+            return false;
+        }
+        for k in 0..3 {
+            let d = dot(tri.edge_norm[k], sub(centre, tri.node[k]));
+            if d > 0.0 && d * d > max_dist * max_dist {
+                return false;
+            }
+        }
+        true
+    }
+
+    /// Nearest point of triangle `t` to a sphere (`resolveTriSphereContactBary`, skipping
+    /// inactive edges and corners).
+    pub fn resolve(&self, t: usize, centre: Vec3, radius: f64) -> TriContact {
+        let tri = &self.tris[t];
+        let to_centre = sub(centre, tri.node[0]);
+        // calcBaryTriCoords
+        let a = dot(to_centre, tri.edge_vec[0]);
+        let b = dot(to_centre, tri.edge_vec[2]);
+        let c = dot(tri.edge_vec[0], tri.edge_vec[2]);
+        let one_min_c_sqr = 1.0 - c * c;
+        let mut bary = [0.0; 3];
+        bary[1] = (a - b * c) / (tri.edge_len[0] * one_min_c_sqr);
+        bary[2] = (a * c - b) / (tri.edge_len[2] * one_min_c_sqr);
+        bary[0] = 1.0 - bary[1] - bary[2];
+        let invlen = 1.0 / (2.0 * tri.r_bound);
+        let limit = -self.precision * invlen;
+        let sign = (bary[0] > limit) as u8 + 2 * (bary[1] > limit) as u8 + 4 * (bary[2] > limit) as u8;
+        let mut delta = [0.0; 3];
+        let d = match sign {
+            1 => self.corner(t, 0, centre, &mut delta, &mut bary),
+            2 => self.corner(t, 1, centre, &mut delta, &mut bary),
+            3 => self.edge(t, 0, centre, &mut delta, &mut bary),
+            4 => self.corner(t, 2, centre, &mut delta, &mut bary),
+            5 => self.edge(t, 2, centre, &mut delta, &mut bary),
+            6 => self.edge(t, 1, centre, &mut delta, &mut bary),
+            7 => {
+                let d_norm = dot(tri.normal, to_centre);
+                let on_plane = sub(centre, [tri.normal[0] * d_norm, tri.normal[1] * d_norm, tri.normal[2] * d_norm]);
+                dist(centre, on_plane, &mut delta)
+            }
+            // All three coordinates ≤ −precision cannot happen for a real triangle.
+            _ => LARGE,
+        };
+        TriContact { gap: d - radius, delta, bary, bary_sign: sign }
+    }
+
+    fn edge(&self, t: usize, e: usize, p: Vec3, delta: &mut Vec3, bary: &mut [f64; 3]) -> f64 {
+        let tri = &self.tris[t];
+        let (ip, ipp) = ((e + 1) % 3, (e + 2) % 3);
+        let along = dot(sub(p, tri.node[e]), tri.edge_vec[e]);
+        if along < -SMALL {
+            if !tri.corner_active[e] {
+                return LARGE;
+            }
+            *bary = [0.0; 3];
+            bary[e] = 1.0;
+            dist(p, tri.node[e], delta)
+        } else if along > tri.edge_len[e] + SMALL {
+            if !tri.corner_active[ip] {
+                return LARGE;
+            }
+            *bary = [0.0; 3];
+            bary[ip] = 1.0;
+            dist(p, tri.node[ip], delta)
+        } else {
+            if !tri.edge_active[e] {
+                return LARGE;
+            }
+            let n = tri.node[e];
+            let v = tri.edge_vec[e];
+            let closest = [n[0] + along * v[0], n[1] + along * v[1], n[2] + along * v[2]];
+            bary[ipp] = 0.0;
+            bary[e] = 1.0 - along / tri.edge_len[e];
+            bary[ip] = 1.0 - bary[e];
+            dist(p, closest, delta)
+        }
+    }
+
+    fn corner(&self, t: usize, k: usize, p: Vec3, delta: &mut Vec3, bary: &mut [f64; 3]) -> f64 {
+        let tri = &self.tris[t];
+        let (ip, ipp) = ((k + 1) % 3, (k + 2) % 3);
+        let n = tri.node[k];
+        if tri.obtuse == Some(k) {
+            let to_p = sub(p, n);
+            let along = dot(to_p, tri.edge_vec[ipp]);
+            if along < SMALL {
+                if along > -tri.edge_len[ipp] {
+                    if !tri.edge_active[ipp] {
+                        return LARGE;
+                    }
+                    let v = tri.edge_vec[ipp];
+                    let closest = [n[0] + along * v[0], n[1] + along * v[1], n[2] + along * v[2]];
+                    bary[ip] = 0.0;
+                    bary[k] = 1.0 + along / tri.edge_len[ipp];
+                    bary[ipp] = 1.0 - bary[k];
+                    return dist(p, closest, delta);
+                }
+                if !tri.corner_active[ipp] {
+                    return LARGE;
+                }
+                *bary = [0.0; 3];
+                bary[ipp] = 1.0;
+                return dist(p, tri.node[ipp], delta);
+            }
+            let along = dot(to_p, tri.edge_vec[k]);
+            if along > -SMALL {
+                if along < tri.edge_len[k] {
+                    if !tri.edge_active[k] {
+                        return LARGE;
+                    }
+                    let v = tri.edge_vec[k];
+                    let closest = [n[0] + along * v[0], n[1] + along * v[1], n[2] + along * v[2]];
+                    bary[ipp] = 0.0;
+                    bary[k] = 1.0 - along / tri.edge_len[k];
+                    bary[ip] = 1.0 - bary[k];
+                    return dist(p, closest, delta);
+                }
+                if !tri.corner_active[ip] {
+                    return LARGE;
+                }
+                *bary = [0.0; 3];
+                bary[ip] = 1.0;
+                return dist(p, tri.node[ip], delta);
+            }
+        }
+        if !tri.corner_active[k] {
+            return LARGE;
+        }
+        *bary = [0.0; 3];
+        bary[k] = 1.0;
+        dist(p, tri.node[k], delta)
+    }
+
+    /// Velocity of the mesh at a point with barycentric coordinates `bary`, m/s, as LIGGGHTS
+    /// interpolates the node velocities.
+    pub fn velocity_at(&self, bary: [f64; 3]) -> Vec3 {
+        match self.velocity {
+            None => [0.0; 3],
+            Some(v) => [0, 1, 2].map(|i| bary[0] * v[i] + bary[1] * v[i] + bary[2] * v[i]),
+        }
+    }
+
+    /// Whether any node moved more than half the skin since the last neighbour build.
+    pub fn moved_too_far(&self, skin: f64) -> bool {
+        if !self.moving {
+            return false;
+        }
+        if self.nodes_at_build.len() != self.tris.len() {
+            return true;
+        }
+        let trigger = 0.25 * skin * skin;
+        self.tris.iter().zip(&self.nodes_at_build).any(|(t, old)| {
+            (0..3).any(|k| {
+                let d = sub(t.node[k], old[k]);
+                dot(d, d) > trigger
+            })
+        })
+    }
+
+    pub fn store_nodes(&mut self) {
+        self.nodes_at_build = self.tris.iter().map(|t| t.node).collect();
+    }
+
+    /// Start of a step's force evaluation (mesh_module_stress pre_force).
+    pub fn begin_forces(&mut self) {
+        self.force_old = self.force;
+        self.torque_old = self.torque;
+        self.force = [0.0; 3];
+        self.torque = [0.0; 3];
+        self.updated = false;
+    }
+
+    /// A particle at `x` pushed the mesh: `force_on_particle` is what the contact added to the
+    /// particle's force, `delta` the vector from its centre to the contact point.
+    pub fn add_contribution(&mut self, x: Vec3, delta: Vec3, force_on_particle: Vec3) {
+        if !self.stress {
+            return;
+        }
+        let frc = [-force_on_particle[0], -force_on_particle[1], -force_on_particle[2]];
+        let contact = [x[0] + delta[0], x[1] + delta[1], x[2] + delta[2]];
+        self.force = [self.force[0] + frc[0], self.force[1] + frc[1], self.force[2] + frc[2]];
+        let arm = sub(contact, self.reference_point);
+        let t = cross(arm, frc);
+        self.torque = [self.torque[0] + t[0], self.torque[1] + t[1], self.torque[2] + t[2]];
+    }
+
+    /// End of the step (final_integrate): the totals are complete.
+    pub fn finish_forces(&mut self) {
+        self.updated = true;
+    }
+
+    /// The fix's global vector, 1-based: force 1–3, torque 4–6, reference point 7–9.
+    pub fn vector(&self, index: usize) -> Result<f64, String> {
+        let (f, t) = if self.updated { (self.force, self.torque) } else { (self.force_old, self.torque_old) };
+        match index {
+            1..=3 => Ok(f[index - 1]),
+            4..=6 => Ok(t[index - 4]),
+            7..=9 => Ok(self.reference_point[index - 7]),
+            _ => Err(format!("fix {} has a global vector of 9 values, index {index} is out of range", self.fix_id)),
+        }
+    }
+}
+
+/// LIGGGHTS' compDouble.
+fn comp_double(a: f64, b: f64, prec: f64) -> bool {
+    if a == b {
+        return true;
+    }
+    if b == 0.0 {
+        return a < prec && a > -prec;
+    }
+    let x = a - b;
+    x < prec && x > -prec
+}
+
+/// calcDist: delta = closest − p, and |p − closest|.
+#[inline(always)]
+fn dist(p: Vec3, closest: Vec3, delta: &mut Vec3) -> f64 {
+    *delta = sub(closest, p);
+    let d = sub(p, closest);
+    (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn square() -> Mesh {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("plane.stl");
+        std::fs::write(
+            &path,
+            "solid plane\n\
+             facet normal 0 0 1\n outer loop\n  vertex -1 -1 0\n  vertex 1 -1 0\n  vertex 1 1 0\n endloop\nendfacet\n\
+             facet normal 0 0 1\n outer loop\n  vertex -1 -1 0\n  vertex 1 1 0\n  vertex -1 1 0\n endloop\nendfacet\n\
+             endsolid plane\n",
+        )
+        .unwrap();
+        let mut m = Mesh::read_stl(path.to_str().unwrap(), "m", 1).unwrap();
+        m.build_topology();
+        m
+    }
+
+    #[test]
+    fn coplanar_shared_edge_is_inactive_on_both_sides() {
+        let m = square();
+        // Edge 2 of triangle 0 (node 2 → node 0) and edge 0 of triangle 1 (node 0 → node 1)
+        // are the diagonal.
+        assert!(!m.tris[0].edge_active[2]);
+        assert!(!m.tris[1].edge_active[0]);
+        assert!(m.tris[0].edge_active[0] && m.tris[0].edge_active[1]);
+        // Shared corners are active on the higher ID only.
+        assert!(!m.tris[0].corner_active[0] && m.tris[1].corner_active[0]);
+        assert!(m.tris[0].corner_active[1]);
+    }
+
+    #[test]
+    fn sphere_on_the_diagonal_gets_one_face_contact() {
+        let m = square();
+        let c0 = m.resolve(0, [0.3, 0.3, 0.5], 0.6);
+        let c1 = m.resolve(1, [0.3, 0.3, 0.5], 0.6);
+        // Both see a face contact within precision; the wall's coplanar check keeps one.
+        assert_eq!((c0.bary_sign, c1.bary_sign), (7, 7));
+        assert!((c0.gap + 0.1).abs() < 1e-15);
+        assert!(m.coplanar_node_neighbours(0, 1));
+    }
+
+    #[test]
+    fn inactive_edge_contact_is_skipped() {
+        let m = square();
+        // Beyond the diagonal, outside triangle 0: its nearest feature is the inactive edge.
+        let c = m.resolve(0, [-0.5, 0.5, 0.1], 0.2);
+        assert_eq!(c.gap, LARGE - 0.2);
+        let c = m.resolve(1, [-0.5, 0.5, 0.1], 0.2);
+        assert_eq!(c.bary_sign, 7);
+    }
+
+    #[test]
+    fn outer_edge_contact() {
+        let m = square();
+        let c = m.resolve(0, [0.0, -1.1, 0.0], 0.2);
+        assert!((c.gap + 0.1).abs() < 1e-12, "{c:?}");
+        assert!((c.delta[1] - 0.1).abs() < 1e-12);
+    }
+
+    #[test]
+    fn stress_vector_reports_the_last_complete_step() {
+        let mut m = square();
+        m.stress = true;
+        m.reference_point = [0.0, 0.0, 1.0];
+        m.begin_forces();
+        m.add_contribution([1.0, 0.0, 0.5], [0.0, 0.0, -0.5], [0.0, 0.0, 2.0]);
+        assert_eq!(m.vector(3).unwrap(), 0.0);
+        m.finish_forces();
+        assert_eq!(m.vector(3).unwrap(), -2.0);
+        // r = (1, 0, -1), F = (0, 0, -2): τ = r × F = (0, 2, 0).
+        assert_eq!(m.vector(5).unwrap(), 2.0);
+        assert_eq!(m.vector(9).unwrap(), 1.0);
+    }
+}

@@ -1,0 +1,153 @@
+//! Persistent particle–particle contact history, stored contiguously beside the neighbour pair
+//! list (`stride` doubles per listed pair), and carried over neighbour rebuilds by particle ID.
+//!
+//! LIGGGHTS 3.8 semantics, kept on purpose: a listed pair's history lives from its first touch
+//! until the next rebuild, even if the spheres separate in between (LIGGGHTS calls no
+//! `surfacesClose` with the default contact distance), and a rebuild keeps it only for pairs
+//! that touch at that moment (neigh_gran.cpp). Everything else starts from zeros.
+
+use eepa_law::Vec3;
+
+/// What one pair produced in the last force evaluation.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct PairOutput {
+    /// The spheres overlapped and the forces below apply.
+    pub active: bool,
+    /// Force on i, N (j receives −force).
+    pub force: Vec3,
+    /// Torque on i, N m.
+    pub torque_i: Vec3,
+    /// Torque on j, N m.
+    pub torque_j: Vec3,
+}
+
+#[derive(Clone, Debug, Default)]
+pub struct PairContacts {
+    /// History doubles per pair.
+    pub stride: usize,
+    /// Listed pairs (particle indices, i < j), sorted.
+    pub pairs: Vec<[u32; 2]>,
+    /// Per-pair constants cached at the build (m*, a law-specific value, R*).
+    pub constants: Vec<[f64; 3]>,
+    /// History of pair k at k·stride .. (k+1)·stride.
+    pub history: Vec<f64>,
+    /// LIGGGHTS' contact flag: the pair touched since the last rebuild, its history is live.
+    pub touched: Vec<bool>,
+    /// Per-pair results of the last force evaluation.
+    pub output: Vec<PairOutput>,
+    /// For particle p, `incidence[incidence_start[p]..incidence_start[p+1]]` lists its pairs in
+    /// ascending order, as `2·k` (p is i of pair k) or `2·k + 1` (p is j).
+    pub incidence_start: Vec<u32>,
+    pub incidence: Vec<u32>,
+    /// Scratch: the overlapping pairs of the current evaluation.
+    pub hits: Vec<u32>,
+}
+
+impl PairContacts {
+    /// A store of `stride` history doubles per pair (at least 1, so chunking never sees 0).
+    pub fn new(stride: usize) -> Self {
+        PairContacts { stride: stride.max(1), ..Default::default() }
+    }
+
+    /// Drop every history (a new pair style).
+    pub fn clear(&mut self, stride: usize) {
+        *self = PairContacts::new(stride);
+    }
+
+    /// Replace the pair list by `pairs` (sorted, i < j), carrying the history of pairs that
+    /// were touched and touch now, matched by particle IDs. `touching(i, j)` tells whether the
+    /// spheres overlap now; `ids` are the particle IDs by index; `old_ids` the IDs at the
+    /// time the old list was built.
+    pub fn rebuild(
+        &mut self,
+        pairs: Vec<[u32; 2]>,
+        ids: &[u32],
+        old_ids: &[u32],
+        nparticles: usize,
+        touching: impl Fn(usize, usize) -> bool,
+    ) {
+        let stride = self.stride;
+        // Live histories of the old list, keyed by the ID pair (low, high).
+        let mut old: Vec<(u64, usize)> = Vec::new();
+        if stride > 0 {
+            for (k, pair) in self.pairs.iter().enumerate() {
+                if self.touched[k] {
+                    if let (Some(&a), Some(&b)) = (old_ids.get(pair[0] as usize), old_ids.get(pair[1] as usize)) {
+                        old.push((key(a, b), k));
+                    }
+                }
+            }
+            old.sort_unstable();
+        }
+        let mut history = vec![0.0; pairs.len() * stride];
+        let mut touched = vec![false; pairs.len()];
+        if !old.is_empty() {
+            for (k, pair) in pairs.iter().enumerate() {
+                let (i, j) = (pair[0] as usize, pair[1] as usize);
+                if !touching(i, j) {
+                    continue;
+                }
+                if let Ok(pos) = old.binary_search_by_key(&key(ids[i], ids[j]), |&(kk, _)| kk) {
+                    let from = old[pos].1;
+                    history[k * stride..(k + 1) * stride]
+                        .copy_from_slice(&self.history[from * stride..(from + 1) * stride]);
+                    touched[k] = true;
+                }
+            }
+        }
+        // Incidence lists, counting sort by particle, pair order preserved.
+        let mut start = vec![0u32; nparticles + 1];
+        for pair in &pairs {
+            start[pair[0] as usize + 1] += 1;
+            start[pair[1] as usize + 1] += 1;
+        }
+        for p in 0..nparticles {
+            start[p + 1] += start[p];
+        }
+        let mut fill = start.clone();
+        let mut incidence = vec![0u32; 2 * pairs.len()];
+        for (k, pair) in pairs.iter().enumerate() {
+            for (role, &p) in pair.iter().enumerate() {
+                incidence[fill[p as usize] as usize] = (2 * k + role) as u32;
+                fill[p as usize] += 1;
+            }
+        }
+        self.output = vec![PairOutput::default(); pairs.len()];
+        self.constants.clear();
+        self.pairs = pairs;
+        self.history = history;
+        self.touched = touched;
+        self.incidence_start = start;
+        self.incidence = incidence;
+    }
+
+    /// Number of pairs that overlapped in the last force evaluation.
+    pub fn active_count(&self) -> usize {
+        self.output.iter().filter(|o| o.active).count()
+    }
+}
+
+fn key(a: u32, b: u32) -> u64 {
+    let (lo, hi) = if a < b { (a, b) } else { (b, a) };
+    ((lo as u64) << 32) | hi as u64
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn history_follows_particle_ids_across_a_rebuild() {
+        let mut c = PairContacts::new(2);
+        c.rebuild(vec![[0, 1], [1, 2]], &[10, 11, 12], &[], 3, |_, _| true);
+        c.history = vec![1.0, 2.0, 3.0, 4.0];
+        c.touched = vec![true, true];
+        // The particles were renumbered: 12 is now index 0, 11 index 1, 10 index 2.
+        c.rebuild(vec![[0, 1], [1, 2]], &[12, 11, 10], &[10, 11, 12], 3, |i, j| !(i == 0 && j == 1));
+        // (12, 11) does not touch now: dropped. (11, 10) keeps pair 0's history.
+        assert_eq!(c.history, vec![0.0, 0.0, 1.0, 2.0]);
+        assert_eq!(c.touched, vec![false, true]);
+        assert_eq!(c.incidence_start, vec![0, 1, 3, 4]);
+        assert_eq!(c.incidence, vec![0, 1, 2, 3]);
+    }
+}

@@ -1,0 +1,151 @@
+//! Every rejected deck stops with one line naming file, line, command and reason; runaway
+//! values stop the run with the step, the particles and the quantity; a time step above the
+//! laws' stable estimate is warned about, naming the limiting contact type.
+
+mod common;
+
+use assert_cmd::Command;
+
+const HEAD: &str = "atom_style granular\natom_modify map array\nboundary f f f\nnewton off\n\
+communicate single vel yes\nunits si\nregion domain block -0.01 0.01 -0.01 0.01 -0.01 0.01 units box\n\
+create_box 1 domain\nneighbor 0.0002 bin\nneigh_modify delay 0\ntimestep 1e-6\n";
+
+const HOOKE: &str = "fix m1 all property/global kn peratomtypepair 1 2000\n\
+fix m2 all property/global kt peratomtypepair 1 800\n\
+fix m3 all property/global gamman peratomtypepair 1 100\n\
+fix m4 all property/global gammat peratomtypepair 1 50\n\
+fix m5 all property/global coefficientFriction peratomtypepair 1 0.4\n\
+pair_style gran model hooke/stiffness tangential history\npair_coeff * *\n";
+
+/// Run a deck; returns (exit code, stdout, stderr).
+fn run(deck: &str) -> (i32, String, String) {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("in.deck"), deck).unwrap();
+    let out = Command::cargo_bin("eepa-dem").unwrap().args(["-in", "in.deck", "-log", "none"]).current_dir(dir.path()).output().unwrap();
+    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
+}
+
+/// The deck fails with exactly one error line on stderr that contains every piece of `expect`.
+fn fails_with(deck: &str, expect: &[&str]) {
+    let (code, _, err) = run(deck);
+    assert_eq!(code, 1, "expected a deck error, stderr: {err}");
+    let lines: Vec<&str> = err.lines().filter(|l| !l.trim().is_empty()).collect();
+    assert_eq!(lines.len(), 1, "expected one error line, got: {err}");
+    for e in expect {
+        assert!(lines[0].contains(e), "'{}' does not contain '{e}'", lines[0]);
+    }
+}
+
+#[test]
+fn unsupported_command_names_file_line_and_command() {
+    fails_with(&format!("{HEAD}fix_modify x y\n"), &["ERROR: in.deck:12: fix_modify:", "command 'fix_modify' is not supported"]);
+}
+
+#[test]
+fn unsupported_styles_and_keywords_are_named() {
+    fails_with(&format!("{HEAD}fix f all freeze\n"), &["in.deck:12: fix:", "fix style 'freeze' is not supported"]);
+    fails_with(&format!("{HEAD}pair_style gran model luding tangential history\n"), &["in.deck:12: pair_style:", "'luding'"]);
+    fails_with(&format!("{HEAD}pair_style gran model hertz tangential history bogus on\n"), &["in.deck:12:", "setting 'bogus'"]);
+    fails_with(&format!("{HEAD}units lj\n"), &["in.deck:12: units:", "'lj'"]);
+    fails_with("atom_style granular\nboundary p p p\n", &["in.deck:2: boundary:", "periodic"]);
+    fails_with(&format!("{HEAD}neigh_modify exclude type 1 1\n"), &["in.deck:12: neigh_modify:", "'exclude'"]);
+    fails_with(&format!("{HEAD}fix w all wall/gran model hertz tangential history primitive type 1 sphere 1\n"), &["in.deck:12: fix:", "'sphere'"]);
+    fails_with(
+        &format!("{HEAD}pair_style gran model edinburgh/stiffness tangential history\n"),
+        &["in.deck:12: pair_style:", "fixKc on"],
+    );
+}
+
+#[test]
+fn wrong_argument_counts_are_errors() {
+    fails_with(&format!("{HEAD}fix p all property/global kn peratomtypepair 1 1 2\n"), &["in.deck:12: fix:", "needs 1 values, got 2"]);
+    fails_with(&format!("{HEAD}create_atoms 1 single 0 0 units box\n"), &["in.deck:12: create_atoms:", "number"]);
+    fails_with(&format!("{HEAD}fix g all gravity 9.81 vector 0 0\n"), &["in.deck:12: fix:", "3 direction components"]);
+    fails_with(&format!("{HEAD}timestep\n"), &["in.deck:12: timestep:"]);
+}
+
+#[test]
+fn missing_property_is_named_when_the_run_sets_up() {
+    let deck = format!(
+        "{HEAD}pair_style gran model hooke/stiffness tangential history\npair_coeff * *\n\
+         fix m1 all property/global kn peratomtypepair 1 2000\ncreate_atoms 1 single 0 0 0 units box\nrun 1\n"
+    );
+    fails_with(&deck, &["in.deck:16: run:", "property 'kt'", "property/global kt"]);
+}
+
+#[test]
+fn undefined_variable_and_bad_expression_name_the_line() {
+    fails_with(&format!("{HEAD}timestep ${{dt}}\n"), &["in.deck:12:"]);
+    fails_with(&format!("{HEAD}variable a equal 2*(3\nprint \"$a\"\n"), &["in.deck:13:"]);
+}
+
+#[test]
+fn coincident_spheres_stop_the_run_naming_step_particles_and_quantity() {
+    let deck = format!(
+        "{HEAD}{HOOKE}create_atoms 1 single 0 0 0 units box\ncreate_atoms 1 single 0 0 0 units box\n\
+         set type 1 diameter 0.001 density 2500\nfix integr all nve/sphere\nrun 10\n"
+    );
+    let (code, out, err) = run(&deck);
+    assert_eq!(code, 1, "{out}{err}");
+    assert!(err.contains("in.deck:23: run:"), "{err}");
+    assert!(err.contains("non-finite force at step 0: atom 1"), "{err}");
+    assert!(err.contains("contact with atom 2"), "{err}");
+}
+
+#[test]
+fn unstable_timestep_is_warned_about_before_the_run() {
+    // dt far above 2 sqrt(m*/kn) of the hooke/stiffness pair.
+    let deck = format!(
+        "{HEAD}{HOOKE}timestep 1e-3\ncreate_atoms 1 single 0 0 0 units box\ncreate_atoms 1 single 0.002 0 0 units box\n\
+         set type 1 diameter 0.001 density 2500\nfix integr all nve/sphere\nrun 10\n"
+    );
+    let (code, out, err) = run(&deck);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(
+        out.contains("WARNING: timestep 0.001 s exceeds the stable estimate")
+            && out.contains("particle-particle contacts of types 1-1 (pair_style gran model hooke/stiffness), spring 2*sqrt(m*/kn)"),
+        "{out}"
+    );
+}
+
+#[test]
+fn timestep_warning_names_the_limiting_contact_type() {
+    let deck = format!(
+        "{HEAD}fix m1 all property/global youngsModulus peratomtype 2.6e10\n\
+         fix m2 all property/global poissonsRatio peratomtype 0.3\n\
+         fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5\n\
+         fix m6 all property/global LoadingStiffness peratomtypepair 1 1000\n\
+         fix m7 all property/global UnloadingStiffness peratomtypepair 1 25\n\
+         fix m8 all property/global coefficientAdhesionStiffness peratomtypepair 1 0.6\n\
+         fix m9 all property/global overlapExponent scalar 1\nfix m10 all property/global adhesionExponent scalar 1\n\
+         fix m11 all property/global pullOffForce peratomtypepair 1 0\nfix m12 all property/global surfaceEnergy peratomtypepair 1 0\n\
+         pair_style gran model edinburgh/stiffness fixKc on\npair_coeff * *\n\
+         hard_particles yes\nfix w all wall/gran model hertz primitive type 1 zplane -0.005\n\
+         create_atoms 1 single 0 0 0 units box\nset type 1 diameter 0.001 density 4350\nfix integr all nve/sphere\n\
+         timestep 2e-5\nrun 1\ntimestep 2e-6\nrun 1\n"
+    );
+    let (code, out, err) = run(&deck);
+    assert_eq!(code, 0, "{out}{err}");
+    let warnings: Vec<&str> = out.lines().filter(|l| l.starts_with("WARNING")).collect();
+    // dt = 2e-5 s: above both the spring limit of 1-1 pairs (about 1.3e-5 s) and the Rayleigh
+    // time of the wall (about 1.1e-6 s); the wall limits. dt = 2e-6 s: still above Rayleigh.
+    assert_eq!(warnings.len(), 2, "{out}");
+    assert!(warnings[0].contains("particle-wall contacts of type 1 with fix w (model hertz), Rayleigh time"), "{}", warnings[0]);
+}
+
+#[test]
+fn no_progress_output_when_stderr_is_not_a_terminal() {
+    let deck = format!("{HEAD}{HOOKE}create_atoms 1 single 0 0 0 units box\nfix integr all nve/sphere\nrun 5000\n");
+    let (code, _, err) = run(&deck);
+    assert_eq!(code, 0);
+    assert!(err.is_empty(), "stderr should be empty, got: {err}");
+}
+
+#[test]
+fn bad_command_line_exits_with_2() {
+    let out = Command::cargo_bin("eepa-dem").unwrap().args(["-in"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let out = Command::cargo_bin("eepa-dem").unwrap().args(["-in", "x", "-bogus"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("-bogus"));
+}
