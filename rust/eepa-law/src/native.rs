@@ -308,60 +308,6 @@ impl SubModels {
     }
 }
 
-/// `tangential history` (tangential_model_history.h), as [`tangential::history_spring`] but
-/// without the square root of |shear| while the spring clearly sticks (kt² |s|² below
-/// (1 − 1e-12) of the squared limit): the sticking branch does not use |s|, and the margin
-/// keeps every decision where LIGGGHTS' kt |s| > μ|Fn| takes it, so the result is the same.
-#[allow(clippy::too_many_arguments)]
-#[inline(always)]
-pub fn history_spring(
-    shear: &mut Vec3,
-    en: Vec3,
-    vtr: Vec3,
-    dt: f64,
-    kt: f64,
-    gammat: f64,
-    friction_limit: f64,
-    update: bool,
-) -> Tangential {
-    if update {
-        shear[0] += vtr[0] * dt;
-        shear[1] += vtr[1] * dt;
-        shear[2] += vtr[2] * dt;
-        let along = shear[0] * en[0] + shear[1] * en[1] + shear[2] * en[2];
-        shear[0] -= along * en[0];
-        shear[1] -= along * en[1];
-        shear[2] -= along * en[2];
-    }
-    let shear_sq = shear[0] * shear[0] + shear[1] * shear[1] + shear[2] * shear[2];
-    let clearly_sticking = kt * kt * shear_sq < friction_limit * friction_limit * (1.0 - 1e-12);
-    if clearly_sticking {
-        let force = [
-            -(kt * shear[0]) - gammat * vtr[0],
-            -(kt * shear[1]) - gammat * vtr[1],
-            -(kt * shear[2]) - gammat * vtr[2],
-        ];
-        return Tangential { force, sliding: false };
-    }
-    tangential::history_spring(shear, en, vtr, 0.0, kt, gammat, friction_limit, false).then_update(shear, kt, update)
-}
-
-trait ThenUpdate {
-    fn then_update(self, shear: &mut Vec3, kt: f64, update: bool) -> Tangential;
-}
-
-impl ThenUpdate for Tangential {
-    /// The sliding branch's spring shortening, done here because the shear was already
-    /// advanced (the call above ran with `update` off and dt 0).
-    #[inline(always)]
-    fn then_update(self, shear: &mut Vec3, kt: f64, update: bool) -> Tangential {
-        if self.sliding && update && (shear[0] * shear[0] + shear[1] * shear[1] + shear[2] * shear[2]).sqrt() != 0.0 {
-            *shear = [-self.force[0] / kt, -self.force[1] / kt, -self.force[2] / kt];
-        }
-        self
-    }
-}
-
 #[inline(always)]
 fn tangential_force(models: &SubModels, normal: &NativeNormal, kin: &Kinematics, dt: f64, history: &mut [f64], update: bool) -> Tangential {
     let friction_limit = models.friction * normal.friction_normal_force.abs();
@@ -369,7 +315,7 @@ fn tangential_force(models: &SubModels, normal: &NativeNormal, kin: &Kinematics,
         Tangent::Off => Tangential { force: [0.0; 3], sliding: false },
         Tangent::History => {
             let shear: &mut Vec3 = (&mut history[0..3]).try_into().expect("history holds the shear");
-            history_spring(shear, kin.en, kin.tangential_velocity, dt, normal.kt, normal.gammat, friction_limit, update)
+            tangential::history_spring(shear, kin.en, kin.tangential_velocity, dt, normal.kt, normal.gammat, friction_limit, update)
         }
         Tangent::NoHistory => tangential::viscous(kin.tangential_velocity, normal.gammat, friction_limit),
     }
@@ -569,28 +515,6 @@ mod tests {
         let gamman = 2e-6 * 10.0;
         assert_eq!(n.gamman, gamman);
         assert_eq!(n.force, -gamman * -0.1 + 1e3 * 1e-5);
-    }
-
-    #[test]
-    fn fast_history_spring_equals_the_reference() {
-        // Sticking, sliding, zero friction, and the sliding boundary.
-        let en = [0.0, 0.6, 0.8];
-        let cases = [
-            ([1e-6, -2e-6, 1.5e-6], [0.01, -0.02, 0.005], 1e3, 0.5, 1.0),
-            ([1e-4, -2e-4, 1.5e-4], [0.01, -0.02, 0.005], 1e3, 0.5, 1e-3),
-            ([1e-6, 0.0, 0.0], [0.0; 3], 1e3, 0.5, 0.0),
-            ([0.0; 3], [0.0; 3], 1e3, 0.5, 0.0),
-            ([1e-6, 0.0, 0.0], [0.0; 3], 1e3, 0.0, 1e-3),
-        ];
-        for (shear0, vtr, kt, gammat, limit) in cases {
-            for update in [false, true] {
-                let (mut a, mut b) = (shear0, shear0);
-                let ta = history_spring(&mut a, en, vtr, 1e-6, kt, gammat, limit, update);
-                let tb = tangential::history_spring(&mut b, en, vtr, 1e-6, kt, gammat, limit, update);
-                assert_eq!(ta, tb, "{shear0:?} {limit}");
-                assert_eq!(a, b);
-            }
-        }
     }
 
     #[test]

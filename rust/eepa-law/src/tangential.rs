@@ -4,6 +4,7 @@
 
 use crate::vector::{dot, norm, Vec3};
 
+
 /// Tangential force on body i, N, and whether the friction limit was active.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Tangential {
@@ -38,7 +39,19 @@ pub fn history_spring(
         shear[1] -= along * en[1];
         shear[2] -= along * en[2];
     }
-    let shear_length = norm(*shear);
+    // While the spring clearly sticks (kt²|s|² below (1 − 1e-12) of the squared limit) the
+    // sticking branch needs no |s|: skip the square root. The margin keeps every decision
+    // where LIGGGHTS' kt|s| > limit takes it, so the result is the same bit for bit.
+    let shear_sq = shear[0] * shear[0] + shear[1] * shear[1] + shear[2] * shear[2];
+    if kt * kt * shear_sq < friction_limit * friction_limit * (1.0 - 1e-12) {
+        let force = [
+            -(kt * shear[0]) - gammat * vtr[0],
+            -(kt * shear[1]) - gammat * vtr[1],
+            -(kt * shear[2]) - gammat * vtr[2],
+        ];
+        return Tangential { force, sliding: false };
+    }
+    let shear_length = shear_sq.sqrt();
     let mut force = [-(kt * shear[0]), -(kt * shear[1]), -(kt * shear[2])];
     let spring_force = kt * shear_length;
     if spring_force > friction_limit {
@@ -96,6 +109,57 @@ mod tests {
         let mut shear = [1e-6, 0.0, 1e-6];
         history_spring(&mut shear, [0.0, 0.0, 1.0], [0.0; 3], 1e-6, 10.0, 0.0, 1.0, true);
         assert_eq!(shear, [1e-6, 0.0, 0.0]);
+    }
+
+    /// tangential_model_history.h written out plainly, without the sticking shortcut.
+    fn reference(shear: &mut Vec3, en: Vec3, vtr: Vec3, dt: f64, kt: f64, gammat: f64, limit: f64, update: bool) -> Tangential {
+        if update {
+            for k in 0..3 {
+                shear[k] += vtr[k] * dt;
+            }
+            let along = dot(*shear, en);
+            for k in 0..3 {
+                shear[k] -= along * en[k];
+            }
+        }
+        let shrmag = norm(*shear);
+        let mut f = [-(kt * shear[0]), -(kt * shear[1]), -(kt * shear[2])];
+        if kt * shrmag > limit {
+            if shrmag != 0.0 {
+                let ratio = limit / (kt * shrmag);
+                f = [f[0] * ratio, f[1] * ratio, f[2] * ratio];
+                if update {
+                    *shear = [-f[0] / kt, -f[1] / kt, -f[2] / kt];
+                }
+            } else {
+                f = [0.0; 3];
+            }
+            Tangential { force: f, sliding: true }
+        } else {
+            Tangential { force: [f[0] - gammat * vtr[0], f[1] - gammat * vtr[1], f[2] - gammat * vtr[2]], sliding: false }
+        }
+    }
+
+    #[test]
+    fn sticking_shortcut_equals_liggghts_plain_form() {
+        // Sticking, sliding, zero friction, and the sliding boundary.
+        let en = [0.0, 0.6, 0.8];
+        let cases = [
+            ([1e-6, -2e-6, 1.5e-6], [0.01, -0.02, 0.005], 1e3, 0.5, 1.0),
+            ([1e-4, -2e-4, 1.5e-4], [0.01, -0.02, 0.005], 1e3, 0.5, 1e-3),
+            ([1e-6, 0.0, 0.0], [0.0; 3], 1e3, 0.5, 0.0),
+            ([0.0; 3], [0.0; 3], 1e3, 0.5, 0.0),
+            ([1e-6, 0.0, 0.0], [0.0; 3], 1e3, 0.0, 1e-3),
+        ];
+        for (shear0, vtr, kt, gammat, limit) in cases {
+            for update in [false, true] {
+                let (mut a, mut b) = (shear0, shear0);
+                let ta = history_spring(&mut a, en, vtr, 1e-6, kt, gammat, limit, update);
+                let tb = reference(&mut b, en, vtr, 1e-6, kt, gammat, limit, update);
+                assert_eq!(ta, tb, "{shear0:?} {limit}");
+                assert_eq!(a, b);
+            }
+        }
     }
 
     #[test]
