@@ -1,0 +1,160 @@
+//! `eepa-validate consolidation [--scale ci|paper] [--engines liggghts,dem] ...`
+//!
+//! Exit status: 0 when the engines agree within K noise floors, 1 when they do not (or nothing
+//! could be compared), 2 when the test could not be run.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+use eepa_validate::engines::{EngineKind, Model};
+use eepa_validate::pipeline::{execute, Config, EngineSpec, NoiseMethod};
+use eepa_validate::{compare, find_repo, report};
+
+#[derive(Parser)]
+#[command(
+    name = "eepa-validate",
+    version,
+    about = "Cross-engine validation of the eepa contact law on the paper's uniaxial test"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Fill once, then consolidation and four unconfined compressions in each engine and in the
+    /// noise-floor twins; compare, plot and summarise.
+    Consolidation(Args),
+}
+
+#[derive(clap::Args)]
+struct Args {
+    /// Deck scale: scale-<SCALE>.in (ci or paper).
+    #[arg(long, default_value = "ci")]
+    scale: String,
+    /// Engines, the first the reference: liggghts, dem, or NAME@SEED (that engine from the
+    /// packing perturbed with SEED: a stand-in second engine).
+    #[arg(long, value_delimiter = ',', default_value = "liggghts,dem")]
+    engines: Vec<EngineSpec>,
+    /// Contact model of the decks (materials-<MODEL>.in).
+    #[arg(long, value_enum, default_value = "eepa")]
+    model: Model,
+    /// Report folder [default: validation/results/<SCALE>].
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// MPI ranks of the LIGGGHTS runs.
+    #[arg(long, default_value_t = 1)]
+    np: usize,
+    /// Noise floor: perturb (a packing moved by 1e-12 m) or np2 (LIGGGHTS -np 1 against -np 2).
+    #[arg(long, value_enum, default_value = "perturb")]
+    noise: NoiseMethod,
+    /// Engine whose noise floor is measured [default: the reference].
+    #[arg(long, value_enum)]
+    noise_engine: Option<EngineKind>,
+    /// Perturbed twins for the noise floor.
+    #[arg(long, default_value_t = 2)]
+    twins: usize,
+    /// Pass factor: cross-engine difference at most K noise floors.
+    #[arg(long, default_value_t = compare::DEFAULT_K)]
+    k: f64,
+    /// Cores to keep busy (runs at once, counting MPI ranks).
+    #[arg(long, default_value_t = 2)]
+    cores: usize,
+    /// Smoothing window for sigma_c and curve differences, recorded points.
+    #[arg(long, default_value_t = 10)]
+    window: usize,
+    /// Do not run anything: analyse the runs already in <OUT>/runs.
+    #[arg(long)]
+    analyse_only: bool,
+    /// Keep the saved states (*.restart) of the runs.
+    #[arg(long)]
+    keep_restarts: bool,
+    /// Project root [default: found from the current folder].
+    #[arg(long)]
+    repo: Option<PathBuf>,
+    /// Folder of the decks [default: <REPO>/inputs/consolidation].
+    #[arg(long)]
+    decks: Option<PathBuf>,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let Command::Consolidation(args) = cli.command;
+    let repo = match args.repo {
+        Some(r) => r,
+        None => find_repo(&std::env::current_dir().unwrap_or_else(|_| PathBuf::from("."))),
+    };
+    let repo = repo.canonicalize().unwrap_or(repo);
+    let out = args
+        .out
+        .unwrap_or_else(|| repo.join("validation").join("results").join(&args.scale));
+    let out = if out.is_absolute() {
+        out
+    } else {
+        std::env::current_dir().map(|d| d.join(&out)).unwrap_or(out)
+    };
+    let invocation = std::iter::once("eepa-validate".to_string())
+        .chain(std::env::args().skip(1))
+        .collect::<Vec<_>>()
+        .join(" ");
+    let decks = args.decks.map(|d| d.canonicalize().unwrap_or(d));
+    let config = Config {
+        repo,
+        decks,
+        scale: args.scale,
+        model: args.model,
+        engines: args.engines,
+        out,
+        np: args.np.max(1),
+        noise: args.noise,
+        noise_engine: args.noise_engine,
+        twins: args.twins,
+        k: args.k,
+        cores: args.cores.max(1),
+        window: args.window.max(1),
+        analyse_only: args.analyse_only,
+        keep_restarts: args.keep_restarts,
+        invocation,
+    };
+    let outcome = match execute(config) {
+        Ok(o) => o,
+        Err(e) => {
+            eprintln!("eepa-validate: {e:#}");
+            return ExitCode::from(2);
+        }
+    };
+    match report::write_report(&outcome) {
+        Ok(files) => eprintln!("[eepa-validate] report: {}", files.summary.display()),
+        Err(e) => {
+            eprintln!("eepa-validate: writing the report: {e:#}");
+            return ExitCode::from(2);
+        }
+    }
+    for v in &outcome.verdicts {
+        let ratios: Vec<String> = v
+            .ratio
+            .iter()
+            .map(|r| r.map(|r| format!("{r:.2}")).unwrap_or("–".into()))
+            .collect();
+        eprintln!(
+            "[eepa-validate] {}: floor {}, cross/floor {} → {}",
+            v.family,
+            v.floor
+                .map(|f| format!("{:.2} %", 100.0 * f))
+                .unwrap_or("–".into()),
+            ratios.join(", "),
+            if v.pass { "pass" } else { "FAIL" }
+        );
+    }
+    for p in &outcome.problems {
+        eprintln!("[eepa-validate] note: {p}");
+    }
+    if outcome.pass {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    }
+}
