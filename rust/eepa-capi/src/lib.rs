@@ -216,9 +216,9 @@ pub unsafe extern "C" fn eepa_contact(
         };
         let mut scratch = [0.0; EEPA_MAX_HISTORY as usize];
         scratch[..n_history].copy_from_slice(history);
-        let f = with_shape!(law.normal.shape, e => pair_contact(
-            e, &law, &kin, &bodies, input.mass_i, input.mass_j, input.dt,
-            &mut scratch[..n_history], input.update_history != 0));
+        let f = pair_contact(
+            &law, &kin, &bodies, input.mass_i, input.mass_j, input.dt,
+            &mut scratch[..n_history], input.update_history != 0);
         let result = eepa_contact_output {
             force_i: f.force_i,
             torque_i: f.torque_i,

@@ -191,13 +191,12 @@ macro_rules! with_contact_models {
     };
 }
 
-/// The particle–particle contact of `law`, dispatching its sub-models at run time: for a
-/// single call (the C ABI). Loops over many contacts use [`pair_contact_with`] inside
-/// [`with_contact_models!`].
+/// The particle–particle contact of `law`, dispatching its exponents and sub-models at run
+/// time: for a single call (the C ABI). Loops over many contacts use [`pair_contact_with`]
+/// inside [`with_contact_models!`].
 #[allow(clippy::too_many_arguments)]
 #[inline]
-pub fn pair_contact<E: Exponents>(
-    exponents: E,
+pub fn pair_contact(
     law: &Law,
     kin: &Kinematics,
     bodies: &Bodies,
@@ -207,7 +206,6 @@ pub fn pair_contact<E: Exponents>(
     history: &mut [f64],
     update: bool,
 ) -> ContactForces {
-    let _ = exponents;
     crate::with_contact_models!(law, e, T, R => pair_contact_with::<_, T, R>(e, law, kin, bodies, mass_i, mass_j, dt, history, update))
 }
 
