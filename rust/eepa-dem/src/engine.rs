@@ -6,10 +6,13 @@
 use std::io::Write;
 use std::time::Instant;
 
-use crate::output::compute::{kinetic_energy, Compute, ErotateSphere};
+use crate::output::ave_time::FixAveTime;
+use crate::output::compute::{kinetic_energy, Compute, ContactAtom, ErotateSphere, PropertyAtom, Reduce};
+use crate::output::print::FixPrint;
 use crate::output::dump::DumpCustom;
 use crate::output::thermo::{Thermo, ThermoValue};
 use crate::output::Output;
+use crate::scene::insert::{Insert, ParticleDistribution, ParticleTemplate};
 use crate::scene::fixes::{Fix, Gravity, MeshSurface, MoveMesh, NveSphere, PropertyGlobal, WallGran, WallTarget};
 use crate::scene::materials::GranSpec;
 use crate::scene::mesh::Mesh;
@@ -35,6 +38,10 @@ pub struct Settings {
     pub neigh_check: bool,
     pub atom_style: bool,
     pub units: bool,
+    /// `atom_modify sort N BINSIZE`: sort the particles every N steps (0: never), in bins of
+    /// BINSIZE m (0: half the neighbour cutoff). LIGGGHTS' default: 1000, 0.
+    pub sort_every: u64,
+    pub sort_binsize: f64,
 }
 
 impl Default for Settings {
@@ -47,12 +54,37 @@ impl Default for Settings {
             neigh_check: true,
             atom_style: false,
             units: false,
+            sort_every: 1000,
+            sort_binsize: 0.0,
         }
     }
 }
 
-/// How a run reads `v_NAME` (the deck front end's equal-style variables).
-pub type VariableReader<'a> = &'a dyn Fn(&Engine, &str) -> Result<f64, String>;
+/// What a run reads from the deck front end: equal-style variables (`v_NAME` in thermo
+/// output and fix ave/time) and `$` substitution (fix print's text).
+pub trait DeckAccess {
+    fn equal(&self, engine: &Engine, name: &str) -> Result<f64, String>;
+    fn substitute(&self, engine: &Engine, text: &str) -> Result<String, String>;
+    /// Whether variable `name` exists, and if so whether it is equal-style.
+    fn variable_is_equal(&self, name: &str) -> Option<bool>;
+}
+
+pub type VariableReader<'a> = &'a dyn DeckAccess;
+
+/// The deck front end's variables as a [`DeckAccess`].
+pub struct DeckVariables<'v>(pub &'v eepa_deck::Variables);
+
+impl DeckAccess for DeckVariables<'_> {
+    fn equal(&self, engine: &Engine, name: &str) -> Result<f64, String> {
+        self.0.equal(name, engine).map_err(|e| e.to_string())
+    }
+    fn substitute(&self, engine: &Engine, text: &str) -> Result<String, String> {
+        eepa_deck::substitute(text, self.0, engine)
+    }
+    fn variable_is_equal(&self, name: &str) -> Option<bool> {
+        self.0.style(name).map(|s| s == eepa_deck::VariableStyle::Equal)
+    }
+}
 
 pub struct Engine {
     pub scene: Scene,
@@ -77,6 +109,11 @@ pub struct Engine {
     pub run_started: Option<Instant>,
     /// Whether any run has set up (for `run N pre no`).
     pub has_run: bool,
+    /// A fix was added or removed since the last set-up.
+    pub fixes_changed: bool,
+    /// Fix states read by `read_restart`, waiting for the deck to re-create a fix of the same
+    /// ID and style (LIGGGHTS' restart_global / restart_peratom lists).
+    pub restart_states: Vec<crate::state::restart::SavedFix>,
 }
 
 impl Default for Engine {
@@ -103,6 +140,8 @@ impl Engine {
             progress: true,
             run_started: None,
             has_run: false,
+            fixes_changed: false,
+            restart_states: Vec::new(),
         }
     }
 
@@ -130,7 +169,7 @@ impl Engine {
             "neighbor" => self.neighbor(args),
             "neigh_modify" => self.neigh_modify(args),
             "timestep" => self.timestep(args),
-            "fix" => self.fix(args),
+            "fix" => self.fix(args, vars),
             "unfix" => self.unfix(args),
             "pair_style" => self.pair_style(args),
             "pair_coeff" => self.pair_coeff(args),
@@ -149,6 +188,32 @@ impl Engine {
             "dump_modify" => self.dump_modify(args),
             "undump" => self.undump(args),
             "run" => self.run(args, vars),
+            "read_data" => self.read_data(args),
+            "write_data" => self.write_data(args),
+            "write_restart" => {
+                let path = arg(args, 0, "write_restart FILE")?;
+                if args.len() > 1 {
+                    return Err(format!("write_restart keyword '{}' is not supported", args[1]));
+                }
+                crate::state::restart::write(self, &path.replace('*', &self.step.to_string()))
+            }
+            "read_restart" => {
+                let path = arg(args, 0, "read_restart FILE")?;
+                if args.len() > 1 {
+                    return Err(format!("read_restart keyword '{}' is not supported", args[1]));
+                }
+                crate::state::restart::read(self, path)?;
+                let (n, step) = (self.scene.particles.len(), self.step);
+                self.out.line(&format!("  {n} atoms, step {step}, from restart file {path}"));
+                Ok(())
+            }
+            "clear" => {
+                if !args.is_empty() {
+                    return Err("clear takes no arguments".into());
+                }
+                self.clear();
+                Ok(())
+            }
             "log" => {
                 let path = arg(args, 0, "log FILE [append]")?;
                 let append = args.get(1).map(|s| s.as_str()) == Some("append");
@@ -156,6 +221,68 @@ impl Engine {
             }
             other => Err(format!("command '{other}' is not supported")),
         }
+    }
+
+    /// `clear`: forget everything but the screen and log (the deck's variables survive it).
+    pub fn clear(&mut self) {
+        self.out.flush();
+        let out = std::mem::take(&mut self.out);
+        let progress = self.progress;
+        *self = Engine::new(out);
+        self.progress = progress;
+    }
+
+    fn read_data(&mut self, args: &[String]) -> Result<(), String> {
+        let path = arg(args, 0, "read_data FILE")?;
+        if args.len() > 1 {
+            return Err(format!("read_data keyword '{}' is not supported", args[1]));
+        }
+        if self.scene.domain.is_some() {
+            return Err("Cannot read_data after simulation box is defined".into());
+        }
+        if !self.settings.atom_style {
+            return Err("read_data needs 'atom_style granular' first".into());
+        }
+        let data = crate::state::data_file::read(path)?;
+        let boundary = self.scene.boundary.unwrap_or([[Boundary::Fixed; 2]; 3]);
+        let domain = Domain { lo: data.lo, hi: data.hi, lo_initial: data.lo, hi_initial: data.hi, boundary, ntypes: data.ntypes };
+        for a in &data.atoms {
+            let outside = (0..3).any(|d| !(a.x[d] >= data.lo[d] && a.x[d] <= data.hi[d]));
+            if outside && boundary.iter().flatten().all(|&b| b == Boundary::Fixed) {
+                return Err(format!("{path}: atom {} at ({}, {}, {}) is outside the box (Did not assign all atoms correctly)", a.id, a.x[0], a.x[1], a.x[2]));
+            }
+        }
+        let (lo, hi) = (data.lo, data.hi);
+        self.out.line(&format!("  orthogonal box = ({} {} {}) to ({} {} {})", g(lo[0]), g(lo[1]), g(lo[2]), g(hi[0]), g(hi[1]), g(hi[2])));
+        self.scene.domain = Some(domain);
+        // read_data starts the clock anew (update->ntimestep = 0).
+        self.step = 0;
+        self.time_origin = 0.0;
+        self.time_origin_step = 0;
+        let p = &mut self.scene.particles;
+        for a in &data.atoms {
+            let k = p.push(a.id, a.kind, a.x, a.radius, a.density, a.mass);
+            p.v[k] = a.v;
+            p.omega[k] = a.omega;
+        }
+        self.state.force_rebuild = true;
+        self.out.line(&format!("  {} atoms", data.atoms.len()));
+        Ok(())
+    }
+
+    fn write_data(&mut self, args: &[String]) -> Result<(), String> {
+        let path = arg(args, 0, "write_data FILE")?;
+        if self.scene.domain.is_none() {
+            return Err("Write_data command before simulation box is defined".into());
+        }
+        if args.len() > 1 {
+            return Err(format!("write_data keyword '{}' is not supported", args[1]));
+        }
+        let path = path.replace('*', &self.step.to_string());
+        if let Some(sp) = self.out.screen.as_mut() {
+            let _ = writeln!(sp, "System init for write_data ...");
+        }
+        crate::state::data_file::write(&path, &self.scene, self.step)
     }
 
     /// Run one command without variable access.
@@ -186,12 +313,16 @@ impl Engine {
                     i += 2;
                 }
                 "sort" => {
-                    // Particles keep their creation order here; the sort only reorders memory.
                     if args.len() < i + 3 {
                         return Err("atom_modify sort needs a frequency and a bin size".into());
                     }
-                    integer(&args[i + 1], "sort frequency")?;
-                    number(&args[i + 2], "sort bin size")?;
+                    let every = integer(&args[i + 1], "sort frequency")?;
+                    let binsize = number(&args[i + 2], "sort bin size")?;
+                    if every < 0 || binsize < 0.0 {
+                        return Err("Illegal atom_modify command: sort frequency and bin size must be >= 0".into());
+                    }
+                    self.settings.sort_every = every as u64;
+                    self.settings.sort_binsize = binsize;
                     i += 3;
                 }
                 other => return Err(format!("atom_modify keyword '{other}' is not supported (map, sort)")),
@@ -315,7 +446,7 @@ impl Engine {
             .ok_or_else(|| format!("group '{name}' does not exist (only 'all' is supported)"))
     }
 
-    fn fix(&mut self, args: &[String]) -> Result<(), String> {
+    fn fix(&mut self, args: &[String], vars: Option<VariableReader>) -> Result<(), String> {
         if args.len() < 3 {
             return Err("expected 'fix ID group style args...'".into());
         }
@@ -342,12 +473,54 @@ impl Engine {
             "wall/gran" => Box::new(self.wall_gran(id, groupbit, rest)?),
             "mesh/surface" | "mesh/surface/stress" => self.mesh_surface(id, style, rest)?,
             "move/mesh" => Box::new(self.move_mesh(id, rest)?),
+            "particletemplate/sphere" => Box::new(ParticleTemplate::parse(id, rest, self.scene.domain()?.ntypes)?),
+            "particledistribution/discrete" => {
+                let fixes = &self.fixes;
+                let template = |tid: &str| fixes.iter().find(|f| f.id() == tid).and_then(|f| f.as_any().downcast_ref::<ParticleTemplate>()).cloned();
+                let mut warnings = Vec::new();
+                let d = ParticleDistribution::parse(id, rest, template, &mut |w: &str| warnings.push(w.to_string()))?;
+                for w in warnings {
+                    self.out.warning(&w);
+                }
+                Box::new(d)
+            }
+            "insert/rate/region" | "insert/pack" => {
+                self.scene.domain()?;
+                let fixes = &self.fixes;
+                let dist = |did: &str| fixes.iter().find(|f| f.id() == did).and_then(|f| f.as_any().downcast_ref::<ParticleDistribution>()).cloned();
+                let scene = &self.scene;
+                Box::new(Insert::parse(id, style, groupbit, rest, self.step, dist, |r| scene.region(r).is_ok())?)
+            }
+            "print" => Box::new(FixPrint::parse(id, rest)?),
+            "ave/time" => {
+                let check = |v: &str| -> Result<(), String> {
+                    let body = &v[2..];
+                    let name = body.split('[').next().unwrap_or(body);
+                    match &v[..2] {
+                        "c_" => self.computes.iter().find(|c| c.id() == name).map(|_| ()).ok_or_else(|| format!("Compute ID '{name}' for fix ave/time does not exist")),
+                        "f_" => self.fixes.iter().find(|f| f.id() == name).map(|_| ()).ok_or_else(|| format!("Fix ID '{name}' for fix ave/time does not exist")),
+                        _ => match vars.map(|d| d.variable_is_equal(name)) {
+                            Some(None) => Err(format!("Variable name '{name}' for fix ave/time does not exist")),
+                            Some(Some(false)) => Err(format!("Fix ave/time variable '{name}' is not equal-style variable")),
+                            _ => Ok(()),
+                        },
+                    }
+                };
+                Box::new(FixAveTime::parse(id, rest, self.step, &check)?)
+            }
             other => return Err(format!("fix style '{other}' is not supported")),
         };
+        let mut fix = fix;
+        if let Some(k) = self.restart_states.iter().position(|s| s.id == id && s.style == style) {
+            let saved = self.restart_states.remove(k);
+            fix.load_state(&saved.data, &mut self.scene).map_err(|e| format!("fix {id}: restart data: {e}"))?;
+            self.out.line(&format!("Resetting global state of Fix {id} Style {style} from restart file info"));
+        }
         match existing {
             Some(k) => self.fixes[k] = fix,
             None => self.fixes.push(fix),
         }
+        self.fixes_changed = true;
         Ok(())
     }
 
@@ -511,6 +684,7 @@ impl Engine {
         let k = self.fixes.iter().position(|f| f.id() == id).ok_or_else(|| format!("fix '{id}' does not exist"))?;
         let mut fix = self.fixes.remove(k);
         fix.remove(&mut self.scene);
+        self.fixes_changed = true;
         Ok(())
     }
 
@@ -710,7 +884,14 @@ impl Engine {
                 }
                 Box::new(ErotateSphere { id: args[0].clone(), groupbit })
             }
-            other => return Err(format!("compute style '{other}' is not supported")),
+            "contact/atom" => Box::new(ContactAtom::parse(&args[0], groupbit, &args[3..])?),
+            "property/atom" => Box::new(PropertyAtom::parse(&args[0], groupbit, &args[3..])?),
+            "reduce" => {
+                let computes = &self.computes;
+                let cols = |cid: &str| computes.iter().find(|c| c.id() == cid).map(|c| c.peratom_columns());
+                Box::new(Reduce::parse(&args[0], groupbit, &args[3..], &cols)?)
+            }
+            other => return Err(format!("compute style '{other}' is not supported (erotate/sphere, contact/atom, property/atom, reduce)")),
         };
         self.computes.push(c);
         Ok(())
@@ -730,7 +911,18 @@ impl Engine {
         if args.first().is_some_and(|id| self.dumps.iter().any(|d| &d.id == id)) {
             return Err(format!("dump '{}' exists already", args[0]));
         }
-        let d = DumpCustom::parse(args)?;
+        let groupbit = self.groupbit(arg(args, 1, "dump ID group style N file columns")?)?;
+        let d = DumpCustom::parse(args, groupbit)?;
+        for (cid, col) in d.compute_columns() {
+            let c = self.computes.iter().find(|c| c.id() == cid).ok_or_else(|| format!("Could not find dump custom compute ID '{cid}'"))?;
+            match (c.peratom_columns(), col) {
+                (None, _) => return Err(format!("Dump custom compute '{cid}' does not compute per-atom info")),
+                (Some(0), Some(_)) => return Err(format!("Dump custom compute '{cid}' does not calculate per-atom array")),
+                (Some(n), None) if n > 0 => return Err(format!("Dump custom compute '{cid}' does not compute per-atom vector")),
+                (Some(n), Some(k)) if k > n => return Err(format!("Dump custom compute '{cid}' vector is accessed out-of-range")),
+                _ => {}
+            }
+        }
         self.dumps.push(d);
         Ok(())
     }
@@ -795,7 +987,7 @@ impl Engine {
             k if k.starts_with("c_") => ThermoValue::Float(self.reference_value(k, 'c')?),
             k if k.starts_with("f_") => ThermoValue::Float(self.reference_value(k, 'f')?),
             k if k.starts_with("v_") => match vars {
-                Some(read) => ThermoValue::Float(read(self, &k[2..])?),
+                Some(read) => ThermoValue::Float(read.equal(self, &k[2..])?),
                 None => return Err(format!("thermo keyword '{k}': equal-style variables are not available")),
             },
             other => return Err(format!("thermo keyword '{other}' is not supported")),
@@ -816,8 +1008,8 @@ impl Engine {
             'c' => {
                 let c = self.computes.iter().find(|c| c.id() == id).ok_or_else(|| format!("compute '{id}' does not exist"))?;
                 match index {
-                    None => c.scalar(&self.scene),
-                    Some(i) => c.vector(i, &self.scene),
+                    None => c.scalar(self),
+                    Some(i) => c.vector(i, self),
                 }
             }
             _ => {
@@ -870,8 +1062,8 @@ impl eepa_deck::EvalContext for Engine {
     fn compute_value(&self, id: &str, indices: &[usize]) -> Result<f64, String> {
         let c = self.computes.iter().find(|c| c.id() == id).ok_or_else(|| format!("compute '{id}' does not exist"))?;
         match indices {
-            [] => c.scalar(&self.scene),
-            [i] => c.vector(*i, &self.scene),
+            [] => c.scalar(self),
+            [i] => c.vector(*i, self),
             _ => Err(format!("compute '{id}': array references are not supported")),
         }
     }
@@ -962,11 +1154,9 @@ impl eepa_deck::EvalContext for Engine {
 /// The engine as eepa-deck's host.
 impl eepa_deck::Host for Engine {
     fn command(&mut self, command: &eepa_deck::Command, variables: &mut eepa_deck::Variables) -> Result<(), String> {
-        let vars: &eepa_deck::Variables = variables;
-        let read = |engine: &Engine, name: &str| -> Result<f64, String> {
-            vars.equal(name, engine).map_err(|e| e.to_string())
-        };
-        self.execute_with(&command.name, &command.args, Some(&read))
+        crate::signal::check(self.step)?;
+        let vars = DeckVariables(variables);
+        self.execute_with(&command.name, &command.args, Some(&vars))
     }
 
     fn print(&mut self, text: &str) {
@@ -975,6 +1165,7 @@ impl eepa_deck::Host for Engine {
     }
 
     fn echo(&mut self, line: &str, to: eepa_deck::Echo) {
+        self.out.clear_progress();
         if to.screen {
             if let Some(s) = self.out.screen.as_mut() {
                 let _ = writeln!(s, "{line}");

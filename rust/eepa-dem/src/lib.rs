@@ -10,11 +10,13 @@
 //! - [`step`]: one time step — neighbour list, contact history, forces, integration;
 //! - [`output`]: thermo, computes, dumps, the screen and log streams.
 
-#![allow(clippy::neg_cmp_op_on_partial_ord, clippy::too_many_arguments)]
+#![allow(clippy::neg_cmp_op_on_partial_ord, clippy::too_many_arguments, clippy::needless_range_loop)]
 
 pub mod engine;
 pub mod output;
 pub mod scene;
+pub mod signal;
+pub mod state;
 pub mod step;
 
 pub use engine::Engine;

@@ -1,9 +1,10 @@
 //! `eepa-dem -in DECK [-var NAME VALUE ...] [-log FILE|none] [-screen FILE|none] [-echo STYLE]`:
 //! run a LIGGGHTS deck with the mini-solver. Exit status 0 on success, 1 on a deck error (one
-//! line on stderr naming file, line, command and reason), 2 on a bad command line.
+//! line on stderr naming file, line, command and reason), 2 on a bad command line, 128 + N
+//! when signal N (SIGINT, SIGTERM) stopped it at the end of a step.
 
 use std::fs::File;
-use std::io::BufWriter;
+use std::io::{BufWriter, IsTerminal};
 use std::process::ExitCode;
 
 use eepa_deck::{CommandLine, Interpreter, OutputTarget};
@@ -45,6 +46,10 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     }
+    if std::io::stderr().is_terminal() {
+        out.progress = Some(eepa_dem::output::progress::Progress::default());
+    }
+    eepa_dem::signal::install();
     let mut engine = Engine::new(out);
     let mut interpreter = Interpreter::new();
     if let Err(e) = cli.configure(&mut interpreter) {
@@ -56,6 +61,7 @@ fn main() -> ExitCode {
         return ExitCode::from(2);
     };
     let result = interpreter.run_file(&input, &mut engine);
+    engine.out.clear_progress();
     engine.out.flush();
     match result {
         Ok(_) => ExitCode::SUCCESS,
@@ -64,7 +70,11 @@ fn main() -> ExitCode {
             engine.out.line(&line);
             engine.out.flush();
             eprintln!("{line}");
-            ExitCode::from(1)
+            // A stop by signal exits as a shell reports it: 128 + the signal number.
+            match eepa_dem::signal::received() {
+                0 => ExitCode::from(1),
+                s => ExitCode::from((128 + s) as u8),
+            }
         }
     }
 }

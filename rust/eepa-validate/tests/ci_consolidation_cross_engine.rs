@@ -3,11 +3,9 @@
 //! from packings moved by 1e-12 m), compared in units of the floor (K = 3). A few minutes on two
 //! cores.
 //!
-//! STATE: while the shim (`model eepa` in LIGGGHTS) and the mini-solver cannot run the
-//! consolidation decks yet, `TWO_ENGINES` is false and the test runs LIGGGHTS + eepa (the
-//! shim) against LIGGGHTS + eepa again from a perturbed packing (`liggghts@7`, a stand-in
-//! second engine): the harness, the floor and the verdict are exercised end to end. Set it to
-//! true once both engines run the decks: the test then is LIGGGHTS + eepa against eepa-dem.
+//! STATE: both engines run the decks, so `TWO_ENGINES` is true and the test is LIGGGHTS +
+//! eepa (the shim) against eepa-dem. (With it false the test runs LIGGGHTS + eepa against
+//! LIGGGHTS + eepa again from a perturbed packing, `liggghts@7`, a stand-in second engine.)
 //!
 //! A missing engine fails the test (it is not skipped), naming the command that installs or
 //! builds it.
@@ -16,7 +14,7 @@ use std::process::Command;
 
 use eepa_validate::engines::{Engine, EngineKind, Model};
 
-const TWO_ENGINES: bool = false;
+const TWO_ENGINES: bool = true;
 
 #[test]
 fn ci_consolidation_cross_engine() {

@@ -1,6 +1,17 @@
-//! Computes: named measurements of the scene, read by thermo output and expressions as `c_ID`.
-//! A compute implements [`Compute`]; this module has the ones the solver core needs.
+//! Computes: named measurements of the scene, read by thermo output, formulas and dumps as
+//! `c_ID` (global) or per atom. A compute implements [`Compute`]:
+//!
+//! - `erotate/sphere`: Σ ½ I ω², I = 0.4 m R² (compute_erotate_sphere.cpp);
+//! - `contact/atom [skin S]`: per atom, the number of spheres within Ri + Rj + S of it
+//!   (compute_contact_atom.cpp: a fresh list, distance ≤ sum of radii);
+//! - `property/atom f1 f2 ...`: per-atom quantities (radius, mass, x, vz, ...), one column
+//!   per field (`c_ID[k]` with several);
+//! - `reduce sum|min|max|ave in1 in2 ...` (compute_reduce.cpp): over the group, of x y z vx vy
+//!   vz fx fy fz or a per-atom compute `c_ID` / `c_ID[k]`; a global scalar with one input, a
+//!   vector with several. `ave` divides the sum by the group's atom count; min and max of an
+//!   empty group are ±1e20.
 
+use crate::engine::Engine;
 use crate::scene::particles::INERTIA;
 use crate::scene::Scene;
 
@@ -8,16 +19,26 @@ pub trait Compute {
     fn id(&self) -> &str;
     fn style(&self) -> &str;
     /// `c_ID`.
-    fn scalar(&self, _scene: &Scene) -> Result<f64, String> {
+    fn scalar(&self, _engine: &Engine) -> Result<f64, String> {
         Err(format!("compute {} ({}) has no global scalar", self.id(), self.style()))
     }
     /// `c_ID[i]`, 1-based.
-    fn vector(&self, _index: usize, _scene: &Scene) -> Result<f64, String> {
+    fn vector(&self, _index: usize, _engine: &Engine) -> Result<f64, String> {
         Err(format!("compute {} ({}) has no global vector", self.id(), self.style()))
+    }
+    /// Number of per-atom columns: None without per-atom values, Some(0) for one value per
+    /// atom (LIGGGHTS' size_peratom_cols), Some(n) for n columns.
+    fn peratom_columns(&self) -> Option<usize> {
+        None
+    }
+    /// Per-atom values by particle index: the column `column` (1-based; None for a
+    /// one-column compute).
+    fn peratom(&self, _engine: &Engine, _column: Option<usize>) -> Result<Vec<f64>, String> {
+        Err(format!("compute {} ({}) does not calculate per-atom values", self.id(), self.style()))
     }
 }
 
-/// `compute ID all erotate/sphere`: Σ ½ I ω², I = 0.4 m R² (compute_erotate_sphere.cpp).
+/// `compute ID all erotate/sphere`.
 pub struct ErotateSphere {
     pub id: String,
     pub groupbit: u32,
@@ -30,8 +51,8 @@ impl Compute for ErotateSphere {
     fn style(&self) -> &str {
         "erotate/sphere"
     }
-    fn scalar(&self, scene: &Scene) -> Result<f64, String> {
-        let p = &scene.particles;
+    fn scalar(&self, engine: &Engine) -> Result<f64, String> {
+        let p = &engine.scene.particles;
         let mut sum = 0.0;
         for i in 0..p.len() {
             if p.mask[i] & self.groupbit != 0 {
@@ -54,4 +75,297 @@ pub fn kinetic_energy(scene: &Scene, groupbit: u32) -> f64 {
         }
     }
     sum * (0.5 * 1.0)
+}
+
+/// `compute ID group contact/atom [skin S]`.
+pub struct ContactAtom {
+    pub id: String,
+    pub groupbit: u32,
+    /// m.
+    pub skin: f64,
+}
+
+impl ContactAtom {
+    pub fn parse(id: &str, groupbit: u32, args: &[String]) -> Result<ContactAtom, String> {
+        let skin = match args {
+            [] => 0.0,
+            [k, v] if k == "skin" => crate::scene::parse::number(v, "contact/atom skin")?,
+            [k, ..] if k != "skin" => return Err(format!("compute contact/atom: expecting keyword 'skin', got '{k}'")),
+            _ => return Err("expected 'compute ID group contact/atom [skin S]'".into()),
+        };
+        Ok(ContactAtom { id: id.to_string(), groupbit, skin })
+    }
+}
+
+impl Compute for ContactAtom {
+    fn id(&self) -> &str {
+        &self.id
+    }
+    fn style(&self) -> &str {
+        "contact/atom"
+    }
+    fn peratom_columns(&self) -> Option<usize> {
+        Some(0)
+    }
+    fn peratom(&self, engine: &Engine, _column: Option<usize>) -> Result<Vec<f64>, String> {
+        if engine.scene.pair_style.is_none() {
+            return Err("Compute contact/atom requires a pair style be defined".into());
+        }
+        let p = &engine.scene.particles;
+        let mut count = vec![0.0; p.len()];
+        // The half list of a fresh build: i < j, tallied for both when i is in the group.
+        for [i, j] in crate::step::neighbour::build_pairs(&p.x, &p.radius, self.skin) {
+            if p.mask[i as usize] & self.groupbit != 0 {
+                count[i as usize] += 1.0;
+                count[j as usize] += 1.0;
+            }
+        }
+        Ok(count)
+    }
+}
+
+/// A per-atom quantity of the particles.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Attribute {
+    Id,
+    Type,
+    X(usize),
+    V(usize),
+    F(usize),
+    Omega(usize),
+    Torque(usize),
+    Radius,
+    Diameter,
+    Mass,
+    Density,
+}
+
+impl Attribute {
+    pub fn parse(name: &str) -> Option<Attribute> {
+        Some(match name {
+            "id" => Attribute::Id,
+            "type" => Attribute::Type,
+            "x" => Attribute::X(0),
+            "y" => Attribute::X(1),
+            "z" => Attribute::X(2),
+            "vx" => Attribute::V(0),
+            "vy" => Attribute::V(1),
+            "vz" => Attribute::V(2),
+            "fx" => Attribute::F(0),
+            "fy" => Attribute::F(1),
+            "fz" => Attribute::F(2),
+            "omegax" => Attribute::Omega(0),
+            "omegay" => Attribute::Omega(1),
+            "omegaz" => Attribute::Omega(2),
+            "tqx" => Attribute::Torque(0),
+            "tqy" => Attribute::Torque(1),
+            "tqz" => Attribute::Torque(2),
+            "radius" => Attribute::Radius,
+            "diameter" => Attribute::Diameter,
+            "mass" => Attribute::Mass,
+            "density" => Attribute::Density,
+            _ => return None,
+        })
+    }
+
+    pub fn value(self, scene: &Scene, i: usize) -> f64 {
+        let p = &scene.particles;
+        match self {
+            Attribute::Id => p.id[i] as f64,
+            Attribute::Type => p.kind[i] as f64,
+            Attribute::X(d) => p.x[i][d],
+            Attribute::V(d) => p.v[i][d],
+            Attribute::F(d) => p.f[i][d],
+            Attribute::Omega(d) => p.omega[i][d],
+            Attribute::Torque(d) => p.torque[i][d],
+            Attribute::Radius => p.radius[i],
+            Attribute::Diameter => 2.0 * p.radius[i],
+            Attribute::Mass => p.mass[i],
+            Attribute::Density => p.density[i],
+        }
+    }
+}
+
+/// `compute ID group property/atom f1 f2 ...`.
+pub struct PropertyAtom {
+    pub id: String,
+    pub groupbit: u32,
+    pub fields: Vec<Attribute>,
+}
+
+impl PropertyAtom {
+    pub fn parse(id: &str, groupbit: u32, args: &[String]) -> Result<PropertyAtom, String> {
+        if args.is_empty() {
+            return Err("compute property/atom needs at least one attribute".into());
+        }
+        let fields = args
+            .iter()
+            .map(|a| Attribute::parse(a).ok_or_else(|| format!("compute property/atom attribute '{a}' is not supported")))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(PropertyAtom { id: id.to_string(), groupbit, fields })
+    }
+}
+
+impl Compute for PropertyAtom {
+    fn id(&self) -> &str {
+        &self.id
+    }
+    fn style(&self) -> &str {
+        "property/atom"
+    }
+    fn peratom_columns(&self) -> Option<usize> {
+        Some(if self.fields.len() == 1 { 0 } else { self.fields.len() })
+    }
+    fn peratom(&self, engine: &Engine, column: Option<usize>) -> Result<Vec<f64>, String> {
+        let field = match (column, self.fields.len()) {
+            (None, 1) => self.fields[0],
+            (Some(k), n) if n > 1 && (1..=n).contains(&k) => self.fields[k - 1],
+            _ => return Err(format!("compute {}: column {column:?} does not exist", self.id)),
+        };
+        let p = &engine.scene.particles;
+        // Atoms outside the group read 0, as in LIGGGHTS.
+        Ok((0..p.len()).map(|i| if p.mask[i] & self.groupbit != 0 { field.value(&engine.scene, i) } else { 0.0 }).collect())
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ReduceMode {
+    Sum,
+    Min,
+    Max,
+    Ave,
+}
+
+/// One input of compute reduce.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ReduceInput {
+    Attribute(Attribute),
+    /// A per-atom compute and its column.
+    Compute(String, Option<usize>),
+}
+
+/// `compute ID group reduce MODE input ...`.
+pub struct Reduce {
+    pub id: String,
+    pub groupbit: u32,
+    pub mode: ReduceMode,
+    pub inputs: Vec<ReduceInput>,
+}
+
+impl Reduce {
+    /// `computes` finds an existing compute's per-atom column count.
+    pub fn parse(id: &str, groupbit: u32, args: &[String], computes: &dyn Fn(&str) -> Option<Option<usize>>) -> Result<Reduce, String> {
+        if args.len() < 2 {
+            return Err("expected 'compute ID group reduce sum|min|max|ave input ...'".into());
+        }
+        let mode = match args[0].as_str() {
+            "sum" => ReduceMode::Sum,
+            "min" => ReduceMode::Min,
+            "max" => ReduceMode::Max,
+            "ave" => ReduceMode::Ave,
+            other => return Err(format!("compute reduce mode '{other}' is not one of sum, min, max, ave")),
+        };
+        let mut inputs = Vec::new();
+        for a in &args[1..] {
+            // LIGGGHTS' reduce takes positions, velocities and forces directly; other
+            // per-atom quantities come through compute property/atom.
+            let direct = ["x", "y", "z", "vx", "vy", "vz", "fx", "fy", "fz"];
+            if direct.contains(&a.as_str()) {
+                inputs.push(ReduceInput::Attribute(Attribute::parse(a).expect("listed attribute")));
+                continue;
+            }
+            if let Some(body) = a.strip_prefix("c_") {
+                let (cid, col) = match body.split_once('[') {
+                    Some((cid, rest)) => {
+                        let k = rest
+                            .strip_suffix(']')
+                            .and_then(|k| k.parse::<usize>().ok())
+                            .filter(|&k| k > 0)
+                            .ok_or_else(|| format!("compute reduce: malformed input '{a}'"))?;
+                        (cid, Some(k))
+                    }
+                    None => (body, None),
+                };
+                let cols = computes(cid).ok_or_else(|| format!("Compute ID '{cid}' for compute reduce does not exist"))?;
+                match (cols, col) {
+                    (None, _) => return Err(format!("Compute reduce compute '{cid}' does not calculate per-atom values")),
+                    (Some(0), Some(_)) => return Err(format!("Compute reduce compute '{cid}' does not calculate a per-atom array")),
+                    (Some(n), None) if n > 0 => return Err(format!("Compute reduce compute '{cid}' does not calculate a per-atom vector (use c_{cid}[k])")),
+                    (Some(n), Some(k)) if k > n => return Err(format!("Compute reduce compute '{cid}' array is accessed out-of-range")),
+                    _ => {}
+                }
+                inputs.push(ReduceInput::Compute(cid.to_string(), col));
+                continue;
+            }
+            if a == "radius" || a == "mass" || a == "diameter" {
+                return Err(format!("compute reduce input '{a}' is not supported by LIGGGHTS 3.8: use 'compute P all property/atom {a}' and reduce c_P"));
+            }
+            return Err(format!("compute reduce input '{a}' is not supported (x y z vx vy vz fx fy fz c_ID c_ID[k])"));
+        }
+        Ok(Reduce { id: id.to_string(), groupbit, mode, inputs })
+    }
+
+    fn one(&self, engine: &Engine, k: usize) -> Result<f64, String> {
+        let p = &engine.scene.particles;
+        let values: Vec<f64> = match &self.inputs[k] {
+            ReduceInput::Attribute(a) => (0..p.len()).map(|i| a.value(&engine.scene, i)).collect(),
+            ReduceInput::Compute(cid, col) => {
+                let c = engine.computes.iter().find(|c| c.id() == cid).ok_or_else(|| format!("compute '{cid}' does not exist"))?;
+                c.peratom(engine, *col)?
+            }
+        };
+        let mut one = match self.mode {
+            ReduceMode::Sum | ReduceMode::Ave => 0.0,
+            ReduceMode::Min => 1.0e20,
+            ReduceMode::Max => -1.0e20,
+        };
+        let mut n = 0usize;
+        for (i, &v) in values.iter().enumerate() {
+            if p.mask[i] & self.groupbit == 0 {
+                continue;
+            }
+            n += 1;
+            match self.mode {
+                ReduceMode::Sum | ReduceMode::Ave => one += v,
+                ReduceMode::Min => {
+                    if v < one {
+                        one = v
+                    }
+                }
+                ReduceMode::Max => {
+                    if v > one {
+                        one = v
+                    }
+                }
+            }
+        }
+        if self.mode == ReduceMode::Ave && n > 0 {
+            one /= n as f64;
+        }
+        Ok(one)
+    }
+}
+
+impl Compute for Reduce {
+    fn id(&self) -> &str {
+        &self.id
+    }
+    fn style(&self) -> &str {
+        "reduce"
+    }
+    fn scalar(&self, engine: &Engine) -> Result<f64, String> {
+        if self.inputs.len() != 1 {
+            return Err(format!("compute {} reduces {} inputs: it has a global vector (c_{}[i]), no scalar", self.id, self.inputs.len(), self.id));
+        }
+        self.one(engine, 0)
+    }
+    fn vector(&self, index: usize, engine: &Engine) -> Result<f64, String> {
+        if self.inputs.len() == 1 {
+            return Err(format!("compute {} reduces one input: it has a global scalar (c_{}), no vector", self.id, self.id));
+        }
+        if index == 0 || index > self.inputs.len() {
+            return Err(format!("compute {} has a global vector of {} values, index {index} is out of range", self.id, self.inputs.len()));
+        }
+        self.one(engine, index - 1)
+    }
 }

@@ -1,146 +1,223 @@
-//! `dump ID all custom N FILE columns...` and `dump_modify ID format "..."`: LAMMPS' text dump
-//! of per-particle columns, written every N steps (and at a run's set-up when the step is a
-//! multiple of N). The minimal core other output styles build on.
+//! Dumps: `dump ID group custom N FILE columns...` (LAMMPS' text dump: ITEM: headers, then one
+//! line per atom, `%d` / `%g` per column, each followed by a space) and `dump ID group
+//! custom/vtk N FILE columns...` (one VTK file per dump step, `*` in the name replaced by the
+//! step: legacy `.vtk` or XML `.vtp` poly data, the spheres as points with one array per
+//! column — vx vy vz become the vector `v`, fx fy fz `f`, omegax.. `omega`, tqx.. `tq`, as
+//! LIGGGHTS' dump_particle names them — and a `boundingBox` file of the box beside it).
+//! Written every N steps and at a run's set-up when the step is a multiple of N;
+//! `dump_modify ID format "..."`, `first yes`, `sort id`; `undump ID`.
 
 use std::fs::File;
 use std::io::{BufWriter, Write};
 
 use super::cformat::format_spec;
+use super::compute::Attribute;
 use crate::scene::{Boundary, Scene};
 
-/// Per-particle quantities a dump can write.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// A column of a dump.
+#[derive(Clone, Debug, PartialEq)]
 pub enum Column {
-    Id,
-    Type,
-    X(usize),
-    V(usize),
-    F(usize),
-    Omega(usize),
-    Torque(usize),
-    Radius,
-    Diameter,
-    Mass,
-    Density,
+    Attr(Attribute),
+    /// ix, iy, iz: image flags, always 0 without periodic boundaries.
+    Image,
+    /// A per-atom compute `c_ID` or `c_ID[k]`.
+    Compute(String, Option<usize>),
 }
 
 impl Column {
     pub fn parse(name: &str) -> Result<Column, String> {
-        Ok(match name {
-            "id" => Column::Id,
-            "type" => Column::Type,
-            "x" => Column::X(0),
-            "y" => Column::X(1),
-            "z" => Column::X(2),
-            "vx" => Column::V(0),
-            "vy" => Column::V(1),
-            "vz" => Column::V(2),
-            "fx" => Column::F(0),
-            "fy" => Column::F(1),
-            "fz" => Column::F(2),
-            "omegax" => Column::Omega(0),
-            "omegay" => Column::Omega(1),
-            "omegaz" => Column::Omega(2),
-            "tqx" => Column::Torque(0),
-            "tqy" => Column::Torque(1),
-            "tqz" => Column::Torque(2),
-            "radius" => Column::Radius,
-            "diameter" => Column::Diameter,
-            "mass" => Column::Mass,
-            "density" => Column::Density,
-            other => return Err(format!("dump custom column '{other}' is not supported")),
-        })
-    }
-
-    fn is_int(self) -> bool {
-        matches!(self, Column::Id | Column::Type)
-    }
-
-    fn value(self, scene: &Scene, i: usize) -> f64 {
-        let p = &scene.particles;
-        match self {
-            Column::Id => p.id[i] as f64,
-            Column::Type => p.kind[i] as f64,
-            Column::X(d) => p.x[i][d],
-            Column::V(d) => p.v[i][d],
-            Column::F(d) => p.f[i][d],
-            Column::Omega(d) => p.omega[i][d],
-            Column::Torque(d) => p.torque[i][d],
-            Column::Radius => p.radius[i],
-            Column::Diameter => 2.0 * p.radius[i],
-            Column::Mass => p.mass[i],
-            Column::Density => p.density[i],
+        if let Some(a) = Attribute::parse(name) {
+            return Ok(Column::Attr(a));
         }
+        if matches!(name, "ix" | "iy" | "iz") {
+            return Ok(Column::Image);
+        }
+        if let Some(body) = name.strip_prefix("c_") {
+            return Ok(match body.split_once('[') {
+                Some((id, rest)) => {
+                    let k = rest
+                        .strip_suffix(']')
+                        .and_then(|k| k.parse::<usize>().ok())
+                        .filter(|&k| k > 0)
+                        .ok_or_else(|| format!("malformed dump column '{name}'"))?;
+                    Column::Compute(id.to_string(), Some(k))
+                }
+                None => Column::Compute(body.to_string(), None),
+            });
+        }
+        Err(format!("dump custom column '{name}' is not supported"))
     }
+
+    fn is_int(&self) -> bool {
+        matches!(self, Column::Attr(Attribute::Id) | Column::Attr(Attribute::Type) | Column::Image)
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DumpStyle {
+    Custom,
+    /// custom/vtk, legacy `.vtk` (false) or XML `.vtp` (true).
+    Vtk { xml: bool },
 }
 
 pub struct DumpCustom {
     pub id: String,
+    pub groupbit: u32,
+    pub style: DumpStyle,
     pub every: u64,
     pub path: String,
     pub names: Vec<String>,
     pub columns: Vec<Column>,
     /// `dump_modify ID format "..."`: one conversion per column.
     pub formats: Option<Vec<String>>,
-    file: BufWriter<File>,
+    /// `dump_modify ID sort id`.
+    pub sort_id: bool,
+    /// `dump_modify ID first yes`: write at the first run's set-up whatever the step.
+    pub first: bool,
+    file: Option<BufWriter<File>>,
     last_step: Option<u64>,
 }
 
 impl DumpCustom {
-    /// `dump ID group custom N FILE columns...` (arguments after `dump`).
-    pub fn parse(args: &[String]) -> Result<DumpCustom, String> {
+    /// `dump ID group custom|custom/vtk N file columns...` (arguments after `dump`).
+    pub fn parse(args: &[String], groupbit: u32) -> Result<DumpCustom, String> {
         if args.len() < 6 {
-            return Err("expected 'dump ID group custom N file column...'".into());
+            return Err("expected 'dump ID group custom|custom/vtk N file column...'".into());
         }
-        if args[2] != "custom" {
-            return Err(format!("dump style '{}' is not supported by the solver core (custom)", args[2]));
-        }
-        let every = crate::scene::parse::positive(&args[3], "dump interval")? as u64;
         let path = args[4].clone();
+        let style = match args[2].as_str() {
+            "custom" => DumpStyle::Custom,
+            "custom/vtk" => {
+                let xml = if path.ends_with(".vtp") {
+                    true
+                } else if path.ends_with(".vtk") {
+                    false
+                } else {
+                    return Err(format!("dump custom/vtk file '{path}' must end in .vtk (legacy VTK) or .vtp (XML poly data)"));
+                };
+                DumpStyle::Vtk { xml }
+            }
+            other => return Err(format!("dump style '{other}' is not supported (custom, custom/vtk)")),
+        };
+        let every = crate::scene::parse::positive(&args[3], "dump interval")? as u64;
         let columns = args[5..].iter().map(|c| Column::parse(c)).collect::<Result<Vec<_>, _>>()?;
-        let file = File::create(&path).map_err(|e| format!("cannot open dump file '{path}': {e}"))?;
+        let file = match style {
+            DumpStyle::Custom => {
+                if path.contains('*') {
+                    return Err("dump custom with '*' in the file name (one file per step) is not supported; use custom/vtk for that".into());
+                }
+                Some(BufWriter::new(File::create(&path).map_err(|e| format!("cannot open dump file '{path}': {e}"))?))
+            }
+            DumpStyle::Vtk { .. } => {
+                if columns.is_empty() {
+                    return Err("No dump custom/vtk arguments specified".into());
+                }
+                None
+            }
+        };
         Ok(DumpCustom {
             id: args[0].clone(),
+            groupbit,
+            style,
             every,
             path,
             names: args[5..].to_vec(),
             columns,
             formats: None,
-            file: BufWriter::new(file),
+            sort_id: false,
+            first: false,
+            file,
             last_step: None,
         })
     }
 
-    /// `dump_modify ID format "fmt..."`.
+    /// `dump_modify ID keyword value ...`.
     pub fn modify(&mut self, args: &[String]) -> Result<(), String> {
-        match args.first().map(|s| s.as_str()) {
-            Some("format") => {
-                let text = args.get(1).ok_or("dump_modify format needs a format string")?;
-                let formats: Vec<String> = text.split_whitespace().map(String::from).collect();
-                if formats.len() != self.columns.len() {
-                    return Err(format!(
-                        "dump_modify format has {} conversions for {} columns",
-                        formats.len(),
-                        self.columns.len()
-                    ));
+        let mut i = 0;
+        if args.is_empty() {
+            return Err("dump_modify needs a keyword".into());
+        }
+        while i < args.len() {
+            let value = args.get(i + 1).ok_or_else(|| format!("dump_modify {} needs a value", args[i]))?;
+            match args[i].as_str() {
+                "format" => {
+                    let formats: Vec<String> = value.split_whitespace().map(String::from).collect();
+                    if formats.len() != self.columns.len() {
+                        return Err(format!("dump_modify format has {} conversions for {} columns", formats.len(), self.columns.len()));
+                    }
+                    self.formats = Some(formats);
                 }
-                self.formats = Some(formats);
-                Ok(())
+                "sort" => {
+                    self.sort_id = match value.as_str() {
+                        "id" => true,
+                        "off" => false,
+                        other => return Err(format!("dump_modify sort '{other}' is not supported (id, off)")),
+                    }
+                }
+                "first" => self.first = crate::scene::parse::on_off(value, "dump_modify first")?,
+                "flush" => {
+                    crate::scene::parse::on_off(value, "dump_modify flush")?;
+                }
+                other => return Err(format!("dump_modify keyword '{other}' is not supported (format, sort, first, flush)")),
             }
-            Some(other) => Err(format!("dump_modify keyword '{other}' is not supported (format)")),
-            None => Err("dump_modify needs a keyword".into()),
+            i += 2;
+        }
+        Ok(())
+    }
+
+    /// Whether a snapshot is due at `step` (`setup`: the start of a run, LIGGGHTS'
+    /// Output::setup, which also honours `first yes` once).
+    pub fn due(&self, step: u64, setup: bool) -> bool {
+        if self.last_step == Some(step) {
+            return false;
+        }
+        step % self.every == 0 || (setup && self.first && self.last_step.is_none())
+    }
+
+    /// The per-atom computes the columns need, in column order.
+    pub fn compute_columns(&self) -> Vec<(String, Option<usize>)> {
+        self.columns
+            .iter()
+            .filter_map(|c| match c {
+                Column::Compute(id, k) => Some((id.clone(), *k)),
+                _ => None,
+            })
+            .collect()
+    }
+
+    /// Write the snapshot of `step`; `computed` holds the per-atom compute columns, in the
+    /// order of [`DumpCustom::compute_columns`].
+    pub fn write(&mut self, scene: &Scene, step: u64, computed: &[Vec<f64>]) -> Result<(), String> {
+        self.last_step = Some(step);
+        let p = &scene.particles;
+        let mut members: Vec<usize> = (0..p.len()).filter(|&i| p.mask[i] & self.groupbit != 0).collect();
+        if self.sort_id {
+            members.sort_by_key(|&i| p.id[i]);
+        }
+        // Every column as numbers, by atom.
+        let mut next_compute = 0;
+        let mut table: Vec<Vec<f64>> = Vec::with_capacity(self.columns.len());
+        for c in &self.columns {
+            table.push(match c {
+                Column::Attr(a) => members.iter().map(|&i| a.value(scene, i)).collect(),
+                Column::Image => vec![0.0; members.len()],
+                Column::Compute(..) => {
+                    let values = computed.get(next_compute).ok_or("dump: internal error: missing compute column")?;
+                    next_compute += 1;
+                    members.iter().map(|&i| values[i]).collect()
+                }
+            });
+        }
+        match self.style {
+            DumpStyle::Custom => self.write_text(scene, step, &table),
+            DumpStyle::Vtk { xml } => self.write_vtk(scene, step, &table, xml),
         }
     }
 
-    /// Write the snapshot of `step` if it is due (or `force`).
-    pub fn write(&mut self, scene: &Scene, step: u64, force: bool) -> Result<(), String> {
-        if self.last_step == Some(step) || !(force || step % self.every == 0) {
-            return Ok(());
-        }
-        self.last_step = Some(step);
-        let err = |e: std::io::Error| format!("dump {}: cannot write '{}': {e}", self.id, self.path);
+    fn write_text(&mut self, scene: &Scene, step: u64, table: &[Vec<f64>]) -> Result<(), String> {
+        let n = table.first().map_or(0, |c| c.len());
         let mut text = String::new();
-        text.push_str(&format!("ITEM: TIMESTEP\n{step}\nITEM: NUMBER OF ATOMS\n{}\n", scene.particles.len()));
+        text.push_str(&format!("ITEM: TIMESTEP\n{step}\nITEM: NUMBER OF ATOMS\n{n}\n"));
         let (lo, hi, b) = match &scene.domain {
             Some(d) => (d.lo, d.hi, d.boundary),
             None => ([0.0; 3], [0.0; 3], [[Boundary::Fixed; 2]; 3]),
@@ -159,24 +236,166 @@ impl DumpCustom {
             text.push_str(&format!("{} {}\n", super::cformat::format_g(lo[d], 6), super::cformat::format_g(hi[d], 6)));
         }
         text.push_str("ITEM: ATOMS ");
-        for n in &self.names {
-            text.push_str(n);
+        for name in &self.names {
+            text.push_str(name);
             text.push(' ');
         }
         text.push('\n');
-        for i in 0..scene.particles.len() {
+        for row in 0..n {
             for (k, c) in self.columns.iter().enumerate() {
                 let fmt = match &self.formats {
                     Some(f) => f[k].as_str(),
                     None if c.is_int() => "%d",
                     None => "%g",
                 };
-                text.push_str(&format_spec(fmt, c.value(scene, i))?);
+                text.push_str(&format_spec(fmt, table[k][row])?);
                 text.push(' ');
             }
             text.push('\n');
         }
-        self.file.write_all(text.as_bytes()).map_err(err)?;
-        self.file.flush().map_err(err)
+        let err = |e: std::io::Error| format!("dump {}: cannot write '{}': {e}", self.id, self.path);
+        let file = self.file.as_mut().ok_or("dump: internal error: no file")?;
+        file.write_all(text.as_bytes()).map_err(err)?;
+        file.flush().map_err(err)
+    }
+
+    /// The arrays of a VTK file: (name, components, values by atom × component, integer?).
+    fn vtk_arrays(&self, table: &[Vec<f64>]) -> Vec<(String, usize, Vec<f64>, bool)> {
+        let mut out = Vec::new();
+        let mut k = 0;
+        while k < self.columns.len() {
+            let name = &self.names[k];
+            // A vector when the three components follow each other in x, y, z order.
+            let triple = ["vx", "fx", "omegax", "tqx"].contains(&name.as_str())
+                && k + 2 < self.names.len()
+                && self.names[k + 1] == format!("{}y", &name[..name.len() - 1])
+                && self.names[k + 2] == format!("{}z", &name[..name.len() - 1]);
+            if matches!(name.as_str(), "x" | "y" | "z") {
+                k += 1;
+                continue;
+            }
+            if triple {
+                let n = table[k].len();
+                let mut v = Vec::with_capacity(3 * n);
+                for i in 0..n {
+                    v.extend([table[k][i], table[k + 1][i], table[k + 2][i]]);
+                }
+                out.push((name[..name.len() - 1].to_string(), 3, v, false));
+                k += 3;
+            } else {
+                out.push((name.clone(), 1, table[k].clone(), self.columns[k].is_int()));
+                k += 1;
+            }
+        }
+        out
+    }
+
+    fn write_vtk(&mut self, scene: &Scene, step: u64, table: &[Vec<f64>], xml: bool) -> Result<(), String> {
+        let p = &scene.particles;
+        let mut members: Vec<usize> = (0..p.len()).filter(|&i| p.mask[i] & self.groupbit != 0).collect();
+        if self.sort_id {
+            members.sort_by_key(|&i| p.id[i]);
+        }
+        let n = members.len();
+        let num = |v: f64| super::cformat::format_g(v, 17);
+        let arrays = self.vtk_arrays(table);
+        let mut s = String::new();
+        if !xml {
+            s.push_str("# vtk DataFile Version 3.0\n");
+            s.push_str(&format!("eepa-dem dump {} step {step}\nASCII\nDATASET POLYDATA\n", self.id));
+            s.push_str(&format!("POINTS {n} double\n"));
+            for &i in &members {
+                s.push_str(&format!("{} {} {}\n", num(p.x[i][0]), num(p.x[i][1]), num(p.x[i][2])));
+            }
+            s.push_str(&format!("VERTICES {n} {}\n", 2 * n));
+            for j in 0..n {
+                s.push_str(&format!("1 {j}\n"));
+            }
+            s.push_str(&format!("POINT_DATA {n}\n"));
+            for (name, ncomp, values, int) in &arrays {
+                let ty = if *int { "int" } else { "double" };
+                if *ncomp == 3 {
+                    s.push_str(&format!("VECTORS {name} {ty}\n"));
+                } else {
+                    s.push_str(&format!("SCALARS {name} {ty} 1\nLOOKUP_TABLE default\n"));
+                }
+                for row in values.chunks(*ncomp) {
+                    let words: Vec<String> = row.iter().map(|&v| if *int { format!("{}", v as i64) } else { num(v) }).collect();
+                    s.push_str(&words.join(" "));
+                    s.push('\n');
+                }
+            }
+        } else {
+            s.push_str("<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n<PolyData>\n");
+            s.push_str(&format!("<Piece NumberOfPoints=\"{n}\" NumberOfVerts=\"{n}\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n"));
+            s.push_str("<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n");
+            for &i in &members {
+                s.push_str(&format!("{} {} {}\n", num(p.x[i][0]), num(p.x[i][1]), num(p.x[i][2])));
+            }
+            s.push_str("</DataArray>\n</Points>\n<PointData>\n");
+            for (name, ncomp, values, int) in &arrays {
+                let ty = if *int { "Int32" } else { "Float64" };
+                s.push_str(&format!("<DataArray type=\"{ty}\" Name=\"{name}\" NumberOfComponents=\"{ncomp}\" format=\"ascii\">\n"));
+                for row in values.chunks(*ncomp) {
+                    let words: Vec<String> = row.iter().map(|&v| if *int { format!("{}", v as i64) } else { num(v) }).collect();
+                    s.push_str(&words.join(" "));
+                    s.push('\n');
+                }
+                s.push_str("</DataArray>\n");
+            }
+            s.push_str("</PointData>\n<Verts>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n");
+            for j in 0..n {
+                s.push_str(&format!("{j}\n"));
+            }
+            s.push_str("</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n");
+            for j in 0..n {
+                s.push_str(&format!("{}\n", j + 1));
+            }
+            s.push_str("</DataArray>\n</Verts>\n</Piece>\n</PolyData>\n</VTKFile>\n");
+        }
+        let (path, box_path) = vtk_paths(&self.path, step);
+        write_whole(&path, &s)?;
+        if let Some(d) = &scene.domain {
+            let mut b = String::new();
+            b.push_str("# vtk DataFile Version 3.0\neepa-dem simulation box\nASCII\nDATASET RECTILINEAR_GRID\nDIMENSIONS 2 2 2\n");
+            for (d_i, axis) in ["X", "Y", "Z"].iter().enumerate() {
+                b.push_str(&format!("{axis}_COORDINATES 2 double\n{} {}\n", num(d.lo[d_i]), num(d.hi[d_i])));
+            }
+            let box_path = if xml { box_path.replace(".vtp", ".vtk") } else { box_path };
+            write_whole(&box_path, &b)?;
+        }
+        Ok(())
+    }
+}
+
+/// The file of one VTK snapshot, and its box file (LIGGGHTS' DumpCustomVTK::setFileCurrent:
+/// `dump*.vtk` → `dump100.vtk`, `dumpboundingBox_100.vtk`; without `*`, `d.vtk`,
+/// `d_boundingBox.vtk`).
+fn vtk_paths(pattern: &str, step: u64) -> (String, String) {
+    match pattern.split_once('*') {
+        Some((head, tail)) => (format!("{head}{step}{tail}"), format!("{head}boundingBox_{step}{tail}")),
+        None => {
+            let dot = pattern.rfind('.').unwrap_or(pattern.len());
+            (pattern.to_string(), format!("{}_boundingBox{}", &pattern[..dot], &pattern[dot..]))
+        }
+    }
+}
+
+/// Write a file whole: to a temporary name, then renamed, so a stopped run never leaves half
+/// a snapshot.
+fn write_whole(path: &str, text: &str) -> Result<(), String> {
+    let tmp = format!("{path}.part");
+    std::fs::write(&tmp, text).map_err(|e| format!("cannot write dump file '{path}': {e}"))?;
+    std::fs::rename(&tmp, path).map_err(|e| format!("cannot write dump file '{path}': {e}"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn vtk_file_names_follow_liggghts() {
+        assert_eq!(vtk_paths("post/d*.vtk", 100), ("post/d100.vtk".into(), "post/dboundingBox_100.vtk".into()));
+        assert_eq!(vtk_paths("d.vtk", 7), ("d.vtk".into(), "d_boundingBox.vtk".into()));
     }
 }

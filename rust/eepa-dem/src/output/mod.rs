@@ -1,9 +1,12 @@
 //! What a run writes: the screen and log streams (LIGGGHTS' `-screen`, `-log`, `-echo`), thermo
 //! lines, computes, dumps.
 
+pub mod ave_time;
 pub mod cformat;
 pub mod compute;
 pub mod dump;
+pub mod print;
+pub mod progress;
 pub mod thermo;
 
 use std::fs::File;
@@ -18,22 +21,25 @@ pub struct Output {
     pub echo_screen: bool,
     /// `-echo log|both` (LIGGGHTS' default: log).
     pub echo_log: bool,
+    /// The progress line on stderr (only when stderr is a terminal).
+    pub progress: Option<progress::Progress>,
 }
 
 impl Default for Output {
     fn default() -> Self {
-        Output { screen: Some(Box::new(std::io::stdout())), log: None, echo_screen: false, echo_log: true }
+        Output { screen: Some(Box::new(std::io::stdout())), log: None, echo_screen: false, echo_log: true, progress: None }
     }
 }
 
 impl Output {
     /// No screen, no log (tests).
     pub fn silent() -> Self {
-        Output { screen: None, log: None, echo_screen: false, echo_log: false }
+        Output { screen: None, log: None, echo_screen: false, echo_log: false, progress: None }
     }
 
     /// Write `line` and a newline to the screen and the log.
     pub fn line(&mut self, line: &str) {
+        self.clear_progress();
         if let Some(s) = self.screen.as_mut() {
             let _ = writeln!(s, "{line}");
         }
@@ -58,11 +64,19 @@ impl Output {
 
     /// A warning: screen, log and stderr when there is no screen.
     pub fn warning(&mut self, message: &str) {
+        self.clear_progress();
         let line = format!("WARNING: {message}");
         if self.screen.is_none() {
             eprintln!("{line}");
         }
         self.line(&line);
+    }
+
+    /// Erase the progress line if it is drawn.
+    pub fn clear_progress(&mut self) {
+        if let Some(p) = self.progress.as_mut() {
+            p.clear();
+        }
     }
 
     pub fn flush(&mut self) {

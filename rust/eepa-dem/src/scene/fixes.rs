@@ -21,6 +21,8 @@ use crate::with_kernel;
 /// What a hook may read and change.
 pub struct FixContext<'a> {
     pub scene: &'a mut Scene,
+    /// Screen and log, for the messages LIGGGHTS' fixes print (insertion statistics).
+    pub out: &'a mut crate::output::Output,
     /// Time step, s.
     pub dt: f64,
     /// Current step number.
@@ -29,6 +31,24 @@ pub struct FixContext<'a> {
     pub skin: f64,
     /// False during a run's set-up force evaluation (LIGGGHTS' `shearupdate = 0`).
     pub update: bool,
+}
+
+/// Something a fix needs the deck to evaluate at the end of a step: LIGGGHTS' fixes that call
+/// `input->substitute` (fix print) or `variable->compute_equal` and read computes and fixes
+/// (fix ave/time). The engine answers between this fix's `end_of_step` and the next fix's.
+#[derive(Clone, Debug, PartialEq)]
+pub enum DeckRequest {
+    /// `$` substitution of a text.
+    Substitute(String),
+    /// The value of `v_NAME`, `c_ID`, `c_ID[i]`, `f_ID` or `f_ID[i]`.
+    Value(String),
+}
+
+/// The engine's answer to a [`DeckRequest`], in the same order.
+#[derive(Clone, Debug, PartialEq)]
+pub enum DeckAnswer {
+    Text(String),
+    Number(f64),
 }
 
 /// A fix. IDs are unique; `style` is the LIGGGHTS style name.
@@ -40,6 +60,11 @@ pub trait Fix: Any {
         Ok(())
     }
     fn initial_integrate(&mut self, _ctx: &mut FixContext) {}
+    /// LIGGGHTS' `pre_exchange`: at a neighbour rebuild during a run, before the box is reset
+    /// and the lists are built (particle insertion). Returns whether particles were added.
+    fn pre_exchange(&mut self, _ctx: &mut FixContext) -> Result<bool, String> {
+        Ok(false)
+    }
     /// Whether this fix needs a neighbour rebuild now (checked after `initial_integrate`).
     fn wants_rebuild(&self, _ctx: &FixContext) -> bool {
         false
@@ -52,7 +77,31 @@ pub trait Fix: Any {
     fn end_of_step(&mut self, _ctx: &mut FixContext) -> Result<(), String> {
         Ok(())
     }
-    /// Particles were removed: `kept[new] = old` index.
+    /// What this fix needs evaluated now: at the end of step `step`, or during a run's set-up
+    /// (`setup`, LIGGGHTS' `Fix::setup`). Empty for most fixes.
+    fn deck_requests(&self, _step: u64, _setup: bool) -> Vec<DeckRequest> {
+        Vec::new()
+    }
+    /// The answers to [`Fix::deck_requests`], in order.
+    fn deck_answers(&mut self, _step: u64, _answers: Vec<DeckAnswer>, _ctx: &mut FixContext) -> Result<(), String> {
+        Ok(())
+    }
+    /// The state `write_restart` keeps for this fix (LIGGGHTS' `write_restart` and per-atom
+    /// restart data); `None` when the fix keeps nothing.
+    fn save_state(&self, _scene: &Scene) -> Option<Vec<u8>> {
+        None
+    }
+    /// Take the state a restart file kept for a fix of this ID and style (LIGGGHTS'
+    /// `Fix::restart`, called when the deck re-creates the fix after `read_restart`).
+    fn load_state(&mut self, _data: &[u8], _scene: &mut Scene) -> Result<(), String> {
+        Ok(())
+    }
+    /// Largest radius of the particles this fix will insert, m (LIGGGHTS' `Fix::max_rad`:
+    /// the pair style's neighbour cutoff counts future particles).
+    fn insertion_radius(&self) -> f64 {
+        0.0
+    }
+    /// Particles were removed or reordered: `kept[new] = old` index.
     fn particles_removed(&mut self, _kept: &[usize]) {}
     /// `f_ID` (no index).
     fn scalar(&self, _scene: &Scene) -> Result<f64, String> {
@@ -250,6 +299,16 @@ impl Fix for MeshSurface {
             scene.meshes.remove(k);
         }
     }
+    fn save_state(&self, scene: &Scene) -> Option<Vec<u8>> {
+        let mut w = crate::state::codec::Writer::default();
+        self.mesh(scene)?.save_state(&mut w);
+        Some(w.bytes)
+    }
+    fn load_state(&mut self, data: &[u8], scene: &mut Scene) -> Result<(), String> {
+        let k = scene.mesh_index(&self.id).ok_or_else(|| format!("fix {}: mesh is gone", self.id))?;
+        let mut r = crate::state::codec::Reader::new(data, "the restart state of a mesh");
+        scene.meshes[k].load_state(&mut r)
+    }
     fn as_any(&self) -> &dyn Any {
         self
     }
@@ -444,6 +503,78 @@ impl Fix for WallGran {
                 }
             }
         }
+    }
+
+    fn save_state(&self, scene: &Scene) -> Option<Vec<u8>> {
+        let mut w = crate::state::codec::Writer::default();
+        w.u64(scene.particles.len() as u64);
+        match &self.target {
+            WallTarget::Primitive { history, .. } => {
+                w.u8(0);
+                w.f64s(history);
+            }
+            WallTarget::Mesh { mesh_ids, contacts, .. } => {
+                w.u8(1);
+                w.u64(mesh_ids.len() as u64);
+                for (m, mid) in mesh_ids.iter().enumerate() {
+                    w.str(mid);
+                    let per_particle = contacts.get(m).map_or(&[][..], |c| &c[..]);
+                    w.u64(per_particle.len() as u64);
+                    for slots in per_particle {
+                        w.u64(slots.len() as u64);
+                        for s in slots {
+                            w.i32(s.tri);
+                            w.bool(s.keep);
+                            for &h in &s.history {
+                                w.f64(h);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        Some(w.bytes)
+    }
+
+    fn load_state(&mut self, data: &[u8], scene: &mut Scene) -> Result<(), String> {
+        let mut r = crate::state::codec::Reader::new(data, "the restart state of a wall/gran fix");
+        let n = r.u64()? as usize;
+        if n != scene.particles.len() {
+            return Err(format!("the restart file's wall history is for {n} particles, there are {}", scene.particles.len()));
+        }
+        match (r.u8()?, &mut self.target) {
+            (0, WallTarget::Primitive { history, .. }) => *history = r.f64s()?,
+            (1, WallTarget::Mesh { mesh_ids, contacts, .. }) => {
+                let nm = r.u64()? as usize;
+                let mut saved = Vec::with_capacity(nm);
+                for _ in 0..nm {
+                    let mid = r.str()?;
+                    let np = r.u64()? as usize;
+                    let mut per_particle = Vec::with_capacity(np);
+                    for _ in 0..np {
+                        let ns = r.u64()? as usize;
+                        let mut slots = Vec::with_capacity(ns);
+                        for _ in 0..ns {
+                            let tri = r.i32()?;
+                            let keep = r.bool()?;
+                            let mut history = [0.0; MAX_WALL_HISTORY];
+                            for h in history.iter_mut() {
+                                *h = r.f64()?;
+                            }
+                            slots.push(MeshContact { tri, keep, history });
+                        }
+                        per_particle.push(slots);
+                    }
+                    saved.push((mid, per_particle));
+                }
+                if saved.iter().map(|(m, _)| m).ne(mesh_ids.iter()) {
+                    return Err("the restart file's wall fix uses other meshes".into());
+                }
+                *contacts = saved.into_iter().map(|(_, c)| c).collect();
+            }
+            _ => return Err("the restart file's wall fix is of another kind (primitive vs mesh)".into()),
+        }
+        Ok(())
     }
 
     fn particles_removed(&mut self, kept: &[usize]) {

@@ -228,6 +228,20 @@ pub struct ResolvedGran {
     pub normal_history_len: usize,
 }
 
+impl ResolvedGran {
+    /// For each history double, whether LIGGGHTS negates it when a pair's i/j orientation
+    /// flips at a rebuild (the newtonflag of `add_history_value`): the shear spring and the
+    /// epsd2 torque, as physics wants, but also edinburgh's maximum overlap, which the model
+    /// registers with flag 1 (normal_model_edinburgh_stiffness.h); the eepa shim registers
+    /// its maximum overlap with flag 0.
+    pub fn flip_on_swap(&self) -> Vec<bool> {
+        let normal_flips = matches!(self.normal, NormalLaws::Edinburgh { .. });
+        let mut flags = vec![normal_flips; self.normal_history_len];
+        flags.resize(self.history_len, true);
+        flags
+    }
+}
+
 /// Which side of a contact is a wall: `None` for particle pairs, `Some(type)` for a wall of atom
 /// type `type` (properties are read at [particle type][wall type]).
 pub type WallType = Option<u32>;

@@ -606,6 +606,52 @@ impl Mesh {
         self.torque = [self.torque[0] + t[0], self.torque[1] + t[1], self.torque[2] + t[2]];
     }
 
+    /// The moving state a restart keeps: node positions, centres and bounding radii exactly
+    /// as the run left them (translations accumulate rounding), the reference point, and the
+    /// force/torque totals (LIGGGHTS' mesh restart data: nodes, p_ref).
+    pub fn save_state(&self, w: &mut crate::state::codec::Writer) {
+        w.u64(self.tris.len() as u64);
+        for t in &self.tris {
+            for n in t.node {
+                w.vec3(n);
+            }
+            w.vec3(t.center);
+            w.f64(t.r_bound);
+        }
+        w.vec3(self.reference_point);
+        for v in [self.force, self.torque, self.force_old, self.torque_old] {
+            w.vec3(v);
+        }
+        w.bool(self.updated);
+    }
+
+    /// Take the state [`Mesh::save_state`] wrote; the mesh must have the same triangles.
+    pub fn load_state(&mut self, r: &mut crate::state::codec::Reader) -> Result<(), String> {
+        let n = r.u64()? as usize;
+        if n != self.tris.len() {
+            return Err(format!(
+                "Incompatible mesh restart data - mesh {} has {} triangles, the restart file {n}",
+                self.fix_id,
+                self.tris.len()
+            ));
+        }
+        for t in &mut self.tris {
+            for k in 0..3 {
+                t.node[k] = r.vec3()?;
+            }
+            t.center = r.vec3()?;
+            t.r_bound = r.f64()?;
+        }
+        self.reference_point = r.vec3()?;
+        self.force = r.vec3()?;
+        self.torque = r.vec3()?;
+        self.force_old = r.vec3()?;
+        self.torque_old = r.vec3()?;
+        self.updated = r.bool()?;
+        self.nodes_at_build.clear();
+        Ok(())
+    }
+
     /// End of the step (final_integrate): the totals are complete.
     pub fn finish_forces(&mut self) {
         self.updated = true;

@@ -3,11 +3,13 @@
 //! [`fixes`]; the stages of a step live in `crate::step`.
 
 pub mod fixes;
+pub mod insert;
 pub mod materials;
 pub mod mesh;
 pub mod parse;
 pub mod particles;
 pub mod properties;
+pub mod random;
 pub mod region;
 pub mod walls;
 
@@ -74,13 +76,38 @@ pub struct Domain {
 }
 
 impl Domain {
-    /// Whether `p` lies inside the box (boundary included).
+    /// Whether `p` lies inside the box: lo ≤ p < hi, LAMMPS' test of who owns an atom.
     pub fn contains(&self, p: Vec3) -> bool {
-        (0..3).all(|d| p[d] >= self.lo[d] && p[d] <= self.hi[d])
+        (0..3).all(|d| p[d] >= self.lo[d] && p[d] < self.hi[d])
     }
 
-    /// Shrink-wrap the `s`/`m` sides to the particles; returns the indices beyond a fixed side.
-    pub fn reset(&mut self, x: &[Vec3]) -> Vec<usize> {
+    /// Comm::exchange on one process: dimension by dimension, each atom outside [lo, hi) is
+    /// dropped and the last atom moves into its place. Returns the new → old index map, or
+    /// `None` when no atom left the box.
+    pub fn exchange_order(&self, x: &[Vec3]) -> Option<Vec<usize>> {
+        if x.iter().all(|&p| self.contains(p)) {
+            return None;
+        }
+        let mut order: Vec<usize> = (0..x.len()).collect();
+        for d in 0..3 {
+            let mut i = 0;
+            let mut n = order.len();
+            while i < n {
+                let p = x[order[i]];
+                if p[d] < self.lo[d] || p[d] >= self.hi[d] {
+                    order[i] = order[n - 1];
+                    n -= 1;
+                } else {
+                    i += 1;
+                }
+            }
+            order.truncate(n);
+        }
+        Some(order)
+    }
+
+    /// Shrink-wrap the `s`/`m` sides to the particles (Domain::reset_box).
+    pub fn reset(&mut self, x: &[Vec3]) {
         for d in 0..3 {
             if self.boundary[d].iter().all(|&b| b == Boundary::Fixed) || x.is_empty() {
                 continue;
@@ -98,7 +125,11 @@ impl Domain {
                 Boundary::ShrinkMin => self.hi[d] = hi.max(self.hi_initial[d]),
             }
         }
-        (0..x.len()).filter(|&i| !self.contains(x[i])).collect()
+    }
+
+    /// Whether any side shrink-wraps (the box changes: LIGGGHTS' box_change).
+    pub fn shrink_wrapped(&self) -> bool {
+        self.boundary.iter().flatten().any(|&b| b != Boundary::Fixed)
     }
 }
 
@@ -137,5 +168,20 @@ impl Scene {
     /// The next free atom ID.
     pub fn next_id(&self) -> u32 {
         self.particles.max_id() + 1
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn exchange_drops_atoms_outside_and_fills_the_hole_with_the_last() {
+        let d = Domain { lo: [0.0; 3], hi: [1.0; 3], lo_initial: [0.0; 3], hi_initial: [1.0; 3], boundary: [[Boundary::Fixed; 2]; 3], ntypes: 1 };
+        let x = [[0.5; 3], [1.5, 0.5, 0.5], [0.2; 3], [0.5, 0.5, 1.0], [0.7; 3]];
+        // Dimension x: atom 1 leaves, atom 4 takes its place; dimension z: atom 3 (z = hi
+        // exactly: outside, as in LAMMPS) leaves, the last one (2) takes its place.
+        assert_eq!(d.exchange_order(&x), Some(vec![0, 4, 2]));
+        assert_eq!(d.exchange_order(&x[..1]), None);
     }
 }

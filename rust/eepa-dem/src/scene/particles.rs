@@ -80,22 +80,28 @@ impl Particles {
     /// kept particle (new index → old index), for per-particle data held elsewhere.
     pub fn retain(&mut self, keep: impl Fn(usize) -> bool) -> Vec<usize> {
         let kept: Vec<usize> = (0..self.len()).filter(|&i| keep(i)).collect();
+        self.reorder(&kept);
+        kept
+    }
+
+    /// Rearrange the particles: new index i holds old particle `map[i]` (a permutation, or a
+    /// selection when particles are dropped).
+    pub fn reorder(&mut self, kept: &[usize]) {
         fn pick<T: Copy>(v: &mut Vec<T>, kept: &[usize]) {
             let new: Vec<T> = kept.iter().map(|&i| v[i]).collect();
             *v = new;
         }
-        pick(&mut self.id, &kept);
-        pick(&mut self.kind, &kept);
-        pick(&mut self.mask, &kept);
-        pick(&mut self.x, &kept);
-        pick(&mut self.v, &kept);
-        pick(&mut self.omega, &kept);
-        pick(&mut self.f, &kept);
-        pick(&mut self.torque, &kept);
-        pick(&mut self.radius, &kept);
-        pick(&mut self.density, &kept);
-        pick(&mut self.mass, &kept);
-        kept
+        pick(&mut self.id, kept);
+        pick(&mut self.kind, kept);
+        pick(&mut self.mask, kept);
+        pick(&mut self.x, kept);
+        pick(&mut self.v, kept);
+        pick(&mut self.omega, kept);
+        pick(&mut self.f, kept);
+        pick(&mut self.torque, kept);
+        pick(&mut self.radius, kept);
+        pick(&mut self.density, kept);
+        pick(&mut self.mass, kept);
     }
 
     /// Largest radius, m (0 when empty).

@@ -89,10 +89,36 @@ impl Region {
                 let (a, b) = other_axes(axis);
                 let d1 = p[a] - c1;
                 let d2 = p[b] - c2;
-                p[axis] >= lo && p[axis] <= hi && d1 * d1 + d2 * d2 <= radius * radius
+                // region_cylinder.cpp compares the distance, not its square.
+                (d1 * d1 + d2 * d2).sqrt() <= radius && p[axis] >= lo && p[axis] <= hi
             }
         };
         inside != self.outside
+    }
+
+    /// LIGGGHTS' `match_cut` for a `side in` region: whether a point inside lies closer than
+    /// `cut` to the surface (`surface_interior` finds a contact). Points outside do not.
+    pub fn near_surface_inside(&self, p: Vec3, cut: f64) -> bool {
+        if self.outside {
+            return false;
+        }
+        match self.shape {
+            Shape::Block { lo, hi } => {
+                if !(0..3).all(|d| p[d] >= lo[d] && p[d] <= hi[d]) {
+                    return false;
+                }
+                (0..3).any(|d| p[d] - lo[d] < cut || hi[d] - p[d] < cut)
+            }
+            Shape::Cylinder { axis, c1, c2, radius, lo, hi } => {
+                let (a, b) = other_axes(axis);
+                let (d1, d2) = (p[a] - c1, p[b] - c2);
+                let r = (d1 * d1 + d2 * d2).sqrt();
+                if r > radius || p[axis] < lo || p[axis] > hi {
+                    return false;
+                }
+                (radius - r < cut && r > 0.0) || p[axis] - lo < cut || hi - p[axis] < cut
+            }
+        }
     }
 
     /// Axis-aligned bounds of the shape (`None` for `side out`).

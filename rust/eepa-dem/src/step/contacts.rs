@@ -57,23 +57,26 @@ impl PairContacts {
     /// Replace the pair list by `pairs` (sorted, i < j), carrying the history of pairs that
     /// were touched and touch now, matched by particle IDs. `touching(i, j)` tells whether the
     /// spheres overlap now; `ids` are the particle IDs by index; `old_ids` the IDs at the
-    /// time the old list was built.
+    /// time the old list was built. When a pair's orientation flipped (its i is the old j,
+    /// after particles were reordered), the history doubles marked in `flip` change sign, as
+    /// LIGGGHTS' contact history does (FixContactHistory stores j's copy negated).
     pub fn rebuild(
         &mut self,
         pairs: Vec<[u32; 2]>,
         ids: &[u32],
         old_ids: &[u32],
         nparticles: usize,
+        flip: &[bool],
         touching: impl Fn(usize, usize) -> bool,
     ) {
         let stride = self.stride;
-        // Live histories of the old list, keyed by the ID pair (low, high).
-        let mut old: Vec<(u64, usize)> = Vec::new();
+        // Live histories of the old list, keyed by the ID pair (low, high), with the old i's ID.
+        let mut old: Vec<(u64, usize, u32)> = Vec::new();
         if stride > 0 {
             for (k, pair) in self.pairs.iter().enumerate() {
                 if self.touched[k] {
                     if let (Some(&a), Some(&b)) = (old_ids.get(pair[0] as usize), old_ids.get(pair[1] as usize)) {
-                        old.push((key(a, b), k));
+                        old.push((key(a, b), k, a));
                     }
                 }
             }
@@ -87,10 +90,17 @@ impl PairContacts {
                 if !touching(i, j) {
                     continue;
                 }
-                if let Ok(pos) = old.binary_search_by_key(&key(ids[i], ids[j]), |&(kk, _)| kk) {
-                    let from = old[pos].1;
-                    history[k * stride..(k + 1) * stride]
-                        .copy_from_slice(&self.history[from * stride..(from + 1) * stride]);
+                if let Ok(pos) = old.binary_search_by_key(&key(ids[i], ids[j]), |&(kk, _, _)| kk) {
+                    let (_, from, old_i) = old[pos];
+                    let h = &mut history[k * stride..(k + 1) * stride];
+                    h.copy_from_slice(&self.history[from * stride..(from + 1) * stride]);
+                    if old_i != ids[i] {
+                        for (v, &f) in h.iter_mut().zip(flip) {
+                            if f {
+                                *v = -*v;
+                            }
+                        }
+                    }
                     touched[k] = true;
                 }
             }
@@ -121,6 +131,23 @@ impl PairContacts {
         self.incidence = incidence;
     }
 
+    /// Restore a list written by a restart: `pairs` (indices, sorted, i < j), their history
+    /// (`stride` doubles each) and contact flags; the incidence lists are rebuilt.
+    pub fn restore(&mut self, stride: usize, pairs: Vec<[u32; 2]>, history: Vec<f64>, touched: Vec<bool>, nparticles: usize) -> Result<(), String> {
+        if history.len() != pairs.len() * stride || touched.len() != pairs.len() {
+            return Err("the restart file's contact history does not match its pair list".into());
+        }
+        if pairs.iter().any(|p| p[0] >= p[1] || p[1] as usize >= nparticles) || pairs.windows(2).any(|w| w[0] >= w[1]) {
+            return Err("the restart file's pair list is not a sorted list of particle pairs".into());
+        }
+        *self = PairContacts::new(stride);
+        self.stride = stride;
+        self.rebuild(pairs, &[], &[], nparticles, &[], |_, _| false);
+        self.history = history;
+        self.touched = touched;
+        Ok(())
+    }
+
     /// Number of pairs that overlapped in the last force evaluation.
     pub fn active_count(&self) -> usize {
         self.output.iter().filter(|o| o.active).count()
@@ -139,13 +166,14 @@ mod tests {
     #[test]
     fn history_follows_particle_ids_across_a_rebuild() {
         let mut c = PairContacts::new(2);
-        c.rebuild(vec![[0, 1], [1, 2]], &[10, 11, 12], &[], 3, |_, _| true);
+        c.rebuild(vec![[0, 1], [1, 2]], &[10, 11, 12], &[], 3, &[], |_, _| true);
         c.history = vec![1.0, 2.0, 3.0, 4.0];
         c.touched = vec![true, true];
         // The particles were renumbered: 12 is now index 0, 11 index 1, 10 index 2.
-        c.rebuild(vec![[0, 1], [1, 2]], &[12, 11, 10], &[10, 11, 12], 3, |i, j| !(i == 0 && j == 1));
-        // (12, 11) does not touch now: dropped. (11, 10) keeps pair 0's history.
-        assert_eq!(c.history, vec![0.0, 0.0, 1.0, 2.0]);
+        c.rebuild(vec![[0, 1], [1, 2]], &[12, 11, 10], &[10, 11, 12], 3, &[false, true], |i, j| !(i == 0 && j == 1));
+        // (12, 11) does not touch now: dropped. (11, 10) keeps pair 0's history; its
+        // orientation flipped (i was 10, is 11 now): the second double changes sign.
+        assert_eq!(c.history, vec![0.0, 0.0, 1.0, -2.0]);
         assert_eq!(c.touched, vec![false, true]);
         assert_eq!(c.incidence_start, vec![0, 1, 3, 4]);
         assert_eq!(c.incidence, vec![0, 1, 2, 3]);

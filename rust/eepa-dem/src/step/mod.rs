@@ -13,11 +13,12 @@ pub mod integrate;
 pub mod neighbour;
 pub mod timestep;
 
-use std::io::IsTerminal;
 use std::time::Instant;
 
+use eepa_law::Vec3;
+
 use crate::engine::{Engine, VariableReader};
-use crate::scene::fixes::FixContext;
+use crate::scene::fixes::{DeckAnswer, DeckRequest, FixContext};
 use crate::scene::materials::{MaterialContext, ResolvedGran};
 use contacts::PairContacts;
 use force::ParticleView;
@@ -38,6 +39,10 @@ pub struct StepState {
     pub ago: u64,
     /// Neighbour builds in the current run.
     pub builds: u64,
+    /// Step from which the next rebuild sorts the particles (Atom::nextsort).
+    pub next_sort: u64,
+    /// Bins of the current run's sorting.
+    pub sort_bins: Option<SortBins>,
 }
 
 /// `run N [upto] [pre yes|no] [post yes|no]`.
@@ -51,8 +56,8 @@ pub struct RunOptions {
 
 /// Call `hook` on every fix in deck order.
 fn each_fix(engine: &mut Engine, update: bool, mut hook: impl FnMut(&mut dyn crate::scene::fixes::Fix, &mut FixContext)) {
-    let Engine { fixes, scene, settings, step, .. } = engine;
-    let mut ctx = FixContext { scene, dt: settings.dt, step: *step, skin: settings.skin, update };
+    let Engine { fixes, scene, settings, step, out, .. } = engine;
+    let mut ctx = FixContext { scene, out, dt: settings.dt, step: *step, skin: settings.skin, update };
     for f in fixes.iter_mut() {
         hook(f.as_mut(), &mut ctx);
     }
@@ -63,10 +68,53 @@ fn each_fix_result(
     update: bool,
     mut hook: impl FnMut(&mut dyn crate::scene::fixes::Fix, &mut FixContext) -> Result<(), String>,
 ) -> Result<(), String> {
-    let Engine { fixes, scene, settings, step, .. } = engine;
-    let mut ctx = FixContext { scene, dt: settings.dt, step: *step, skin: settings.skin, update };
+    let Engine { fixes, scene, settings, step, out, .. } = engine;
+    let mut ctx = FixContext { scene, out, dt: settings.dt, step: *step, skin: settings.skin, update };
     for f in fixes.iter_mut() {
         hook(f.as_mut(), &mut ctx)?;
+    }
+    Ok(())
+}
+
+/// Answer what fix `k` asks of the deck (see [`DeckRequest`]).
+fn answer(engine: &Engine, requests: &[DeckRequest], vars: Option<VariableReader>) -> Result<Vec<DeckAnswer>, String> {
+    let no_deck = || "this needs the deck's variables, which are not available here".to_string();
+    requests
+        .iter()
+        .map(|r| match r {
+            DeckRequest::Substitute(text) => Ok(DeckAnswer::Text(vars.ok_or_else(no_deck)?.substitute(engine, text)?)),
+            DeckRequest::Value(reference) => {
+                let value = match reference.get(..2) {
+                    Some("v_") => vars.ok_or_else(no_deck)?.equal(engine, &reference[2..])?,
+                    Some("c_") => engine.reference_value(reference, 'c')?,
+                    Some("f_") => engine.reference_value(reference, 'f')?,
+                    _ => return Err(format!("'{reference}' is not a c_, f_ or v_ reference")),
+                };
+                Ok(DeckAnswer::Number(value))
+            }
+        })
+        .collect()
+}
+
+/// LIGGGHTS' `modify->end_of_step` (or, with `setup`, the part of `modify->setup` that
+/// samples: fix ave/time): each fix in deck order runs its own hook, then gets what it asked
+/// the deck for, before the next fix runs.
+fn end_of_step(engine: &mut Engine, vars: Option<VariableReader>, setup: bool) -> Result<(), String> {
+    let step = engine.step;
+    for k in 0..engine.fixes.len() {
+        if !setup {
+            let Engine { fixes, scene, settings, out, .. } = &mut *engine;
+            let mut ctx = FixContext { scene, out, dt: settings.dt, step, skin: settings.skin, update: true };
+            fixes[k].end_of_step(&mut ctx)?;
+        }
+        let requests = engine.fixes[k].deck_requests(step, setup);
+        if requests.is_empty() {
+            continue;
+        }
+        let answers = answer(engine, &requests, vars).map_err(|e| format!("fix {}: {e}", engine.fixes[k].id()))?;
+        let Engine { fixes, scene, settings, out, .. } = &mut *engine;
+        let mut ctx = FixContext { scene, out, dt: settings.dt, step, skin: settings.skin, update: !setup };
+        fixes[k].deck_answers(step, answers, &mut ctx)?;
     }
     Ok(())
 }
@@ -94,20 +142,110 @@ fn resolve_pair(engine: &mut Engine) -> Result<(), String> {
     Ok(())
 }
 
-/// Rebuild the neighbour lists (and lose particles beyond fixed boundaries).
-fn rebuild(engine: &mut Engine) -> Result<(), String> {
-    let lost = match engine.scene.domain.as_mut() {
-        Some(d) => d.reset(&engine.scene.particles.x),
-        None => Vec::new(),
+/// Atom sorting bins (Atom::setup_sort_bins): cells of half the neighbour cutoff over the box.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SortBins {
+    pub lo: Vec3,
+    /// Bins per length, 1/m, per dimension.
+    pub inv: Vec3,
+    pub n: [usize; 3],
+}
+
+impl SortBins {
+    fn new(domain: &crate::scene::Domain, binsize: f64) -> SortBins {
+        let bininv = 1.0 / binsize;
+        let n = [0, 1, 2].map(|d| (((domain.hi[d] - domain.lo[d]) * bininv) as usize).max(1));
+        let inv = [0, 1, 2].map(|d| n[d] as f64 / (domain.hi[d] - domain.lo[d]));
+        SortBins { lo: domain.lo, inv, n }
+    }
+}
+
+/// The granular neighbour cutoff (Neighbor::cutneighmax): twice the largest radius, of the
+/// particles and of those fixes will insert (PairGran::init_one), plus the skin.
+fn neighbour_cutoff(engine: &Engine) -> f64 {
+    let future = engine.fixes.iter().map(|f| f.insertion_radius()).fold(0.0, f64::max);
+    2.0 * engine.scene.particles.max_radius().max(future) + engine.settings.skin
+}
+
+/// LIGGGHTS' Atom::sort: order the particles by spatial bin (z, then y, then x), keeping the
+/// order within a bin, every `atom_modify sort` steps and at each run's set-up. The order
+/// matters beyond memory locality: it decides each pair's orientation, and LIGGGHTS flips
+/// the sign of some history values when the orientation changes (see `PairContacts::rebuild`).
+fn sort_particles(engine: &mut Engine) {
+    let every = engine.settings.sort_every;
+    engine.state.next_sort = (engine.step / every) * every + every;
+    let Some(domain) = engine.scene.domain.as_ref() else { return };
+    if domain.shrink_wrapped() || engine.state.sort_bins.is_none() {
+        let binsize = if engine.settings.sort_binsize > 0.0 { engine.settings.sort_binsize } else { 0.5 * neighbour_cutoff(engine) };
+        engine.state.sort_bins = Some(SortBins::new(domain, binsize));
+    }
+    let Some(bins) = engine.state.sort_bins else { return };
+    if bins.n[0] * bins.n[1] * bins.n[2] == 1 {
+        return;
+    }
+    let x = &engine.scene.particles.x;
+    let bin_of = |p: &Vec3| -> usize {
+        let c = [0, 1, 2].map(|d| {
+            let k = ((p[d] - bins.lo[d]) * bins.inv[d]) as i64;
+            k.clamp(0, bins.n[d] as i64 - 1) as usize
+        });
+        (c[2] * bins.n[1] + c[1]) * bins.n[0] + c[0]
     };
-    if !lost.is_empty() {
+    let mut keyed: Vec<(usize, usize)> = x.iter().enumerate().map(|(i, p)| (bin_of(p), i)).collect();
+    // A stable order by bin = LIGGGHTS' linked lists filled in reverse.
+    keyed.sort_unstable();
+    if keyed.iter().enumerate().all(|(k, &(_, i))| k == i) {
+        return;
+    }
+    let order: Vec<usize> = keyed.into_iter().map(|(_, i)| i).collect();
+    engine.scene.particles.reorder(&order);
+    for f in engine.fixes.iter_mut() {
+        f.particles_removed(&order);
+    }
+}
+
+/// When a rebuild sorts the particles.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Sort {
+    /// A run's set-up (Verlet::setup sorts whenever sorting is on).
+    Setup,
+    /// A step's rebuild (sorts once `next_sort` is reached).
+    Step,
+}
+
+/// Rebuild the neighbour lists, in LIGGGHTS' order: during a run fixes first get
+/// `pre_exchange` (particle insertion); the box is shrink-wrapped; particles beyond fixed
+/// boundaries are lost (Comm::exchange); the particles are sorted when due; then the lists
+/// are built and history carried over.
+fn rebuild(engine: &mut Engine, when: Sort) -> Result<(), String> {
+    if when == Sort::Step {
+        let mut added = false;
+        each_fix_result(engine, true, |f, ctx| {
+            added |= f.pre_exchange(ctx)?;
+            Ok(())
+        })?;
+        if added {
+            // The new particles have no partners yet: the list below finds them.
+            engine.state.contacts.constants.clear();
+        }
+    }
+    let order = match engine.scene.domain.as_mut() {
+        Some(d) => {
+            d.reset(&engine.scene.particles.x);
+            d.exchange_order(&engine.scene.particles.x)
+        }
+        None => None,
+    };
+    if let Some(kept) = order {
         let before = engine.scene.particles.len();
         if !engine.thermo.lost_ignore {
-            let i = lost[0];
             let p = &engine.scene.particles;
+            let mut in_order = vec![false; before];
+            kept.iter().for_each(|&i| in_order[i] = true);
+            let i = (0..before).find(|&i| !in_order[i]).unwrap_or(0);
             return Err(format!(
                 "Lost atoms: original {before} current {} (atom {} at ({}, {}, {}) left the box at step {}; use 'thermo_modify lost ignore' to drop them)",
-                before - lost.len(),
+                kept.len(),
                 p.id[i],
                 p.x[i][0],
                 p.x[i][1],
@@ -115,15 +253,16 @@ fn rebuild(engine: &mut Engine) -> Result<(), String> {
                 engine.step
             ));
         }
-        let mut gone = vec![false; before];
-        for &i in &lost {
-            gone[i] = true;
-        }
-        let kept = engine.scene.particles.retain(|i| !gone[i]);
+        engine.scene.particles.reorder(&kept);
         for f in engine.fixes.iter_mut() {
             f.particles_removed(&kept);
         }
     }
+    let sort_due = engine.settings.sort_every > 0 && (when == Sort::Setup || engine.step >= engine.state.next_sort);
+    if sort_due {
+        sort_particles(engine);
+    }
+    let flip = engine.state.law.as_ref().map(|l| l.flip_on_swap()).unwrap_or_default();
     let p = &engine.scene.particles;
     let skin = engine.settings.skin;
     let pairs = neighbour::build_pairs(&p.x, &p.radius, skin);
@@ -135,7 +274,7 @@ fn rebuild(engine: &mut Engine) -> Result<(), String> {
         d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < radsum * radsum
     };
     let old_ids = std::mem::take(&mut engine.state.ids_at_build);
-    engine.state.contacts.rebuild(pairs, &p.id, &old_ids, p.len(), touching);
+    engine.state.contacts.rebuild(pairs, &p.id, &old_ids, p.len(), &flip, touching);
     engine.state.ids_at_build = p.id.clone();
     engine.state.trigger.store(&p.x, skin);
     engine.state.ago = 0;
@@ -167,22 +306,26 @@ fn compute_forces(engine: &mut Engine, update: bool) {
     each_fix(engine, update, |f, ctx| f.post_force(ctx));
 }
 
-/// Set-up of a run.
-fn setup(engine: &mut Engine, full: bool) -> Result<(), String> {
+/// Set-up of a run (LIGGGHTS' `lmp->init()` + `Verlet::setup`): resolve the contact laws,
+/// initialise the fixes, check the time step, build the lists, compute the forces without
+/// advancing shear histories, and let the fixes that sample at set-up sample.
+fn setup(engine: &mut Engine, vars: Option<VariableReader>) -> Result<(), String> {
     engine.scene.domain()?;
-    if full {
-        resolve_pair(engine)?;
-        each_fix_result(engine, false, |f, ctx| f.init(ctx))?;
-        for w in timestep::check(engine) {
-            engine.out.warning(&w);
-        }
-        rebuild(engine)?;
-    } else if engine.state.force_rebuild {
-        rebuild(engine)?;
+    // Restart states not claimed by a re-created fix by now are dropped (restart_deallocate).
+    engine.restart_states.clear();
+    resolve_pair(engine)?;
+    each_fix_result(engine, false, |f, ctx| f.init(ctx))?;
+    for w in timestep::check(engine) {
+        engine.out.warning(&w);
     }
+    // Atom::setup: the sort bins follow the box and the cutoff of this run.
+    engine.state.sort_bins = None;
+    rebuild(engine, Sort::Setup)?;
     compute_forces(engine, false);
     engine.has_run = true;
-    check_finite(engine)
+    engine.fixes_changed = false;
+    check_finite(engine)?;
+    end_of_step(engine, vars, true)
 }
 
 fn thermo_line(engine: &Engine, vars: Option<VariableReader>) -> Result<String, String> {
@@ -195,10 +338,19 @@ fn thermo_line(engine: &Engine, vars: Option<VariableReader>) -> Result<String, 
     engine.thermo.line(&values)
 }
 
-fn write_dumps(engine: &mut Engine, force: bool) -> Result<(), String> {
-    let Engine { dumps, scene, step, .. } = engine;
-    for d in dumps.iter_mut() {
-        d.write(scene, *step, force)?;
+fn write_dumps(engine: &mut Engine, setup: bool) -> Result<(), String> {
+    let step = engine.step;
+    for k in 0..engine.dumps.len() {
+        if !engine.dumps[k].due(step, setup) {
+            continue;
+        }
+        let mut computed = Vec::new();
+        for (cid, col) in engine.dumps[k].compute_columns() {
+            let c = engine.computes.iter().find(|c| c.id() == cid).ok_or_else(|| format!("dump {}: compute '{cid}' does not exist", engine.dumps[k].id))?;
+            computed.push(c.peratom(engine, col)?);
+        }
+        let Engine { dumps, scene, .. } = &mut *engine;
+        dumps[k].write(scene, step, &computed)?;
     }
     Ok(())
 }
@@ -242,13 +394,19 @@ fn check_finite(engine: &Engine) -> Result<(), String> {
     Ok(())
 }
 
-/// `run`.
+/// `run`. With `pre no` after a first run, nothing is set up (LIGGGHTS only sets up its
+/// output then): the forces, lists and fix states of the last step carry on. If atoms or
+/// fixes changed since the last set-up, a `pre no` run sets up anyway, with a warning.
 pub fn run(engine: &mut Engine, opts: RunOptions, vars: Option<VariableReader>) -> Result<(), String> {
-    let full = opts.pre || !engine.has_run;
+    let stale = engine.fixes_changed || engine.state.force_rebuild;
+    let full = opts.pre || !engine.has_run || stale;
+    if !opts.pre && engine.has_run && stale {
+        engine.out.warning("run pre no after fixes or atoms changed: setting up the run anyway");
+    }
     if full {
         engine.out.line("Setting up run ...");
+        setup(engine, vars)?;
     }
-    setup(engine, full)?;
     engine.run_started = Some(Instant::now());
     engine.state.builds = 0;
     let start_step = engine.step;
@@ -256,49 +414,37 @@ pub fn run(engine: &mut Engine, opts: RunOptions, vars: Option<VariableReader>) 
     engine.out.line(&engine.thermo.header());
     let line = thermo_line(engine, vars)?;
     engine.out.line(&line);
-    write_dumps(engine, false)?;
+    write_dumps(engine, true)?;
 
-    let bar = (engine.progress && opts.steps >= 2000 && std::io::stderr().is_terminal()).then(|| {
-        let bar = indicatif::ProgressBar::new(opts.steps);
-        bar.set_style(
-            indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} steps  {msg}  eta {eta}")
-                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-        );
-        bar
-    });
     let started = Instant::now();
     let result = (|| -> Result<(), String> {
         while engine.step < last {
-            one_step(engine)?;
+            one_step(engine, vars)?;
             if engine.thermo.every > 0 && engine.step % engine.thermo.every == 0 || engine.step == last {
                 let line = thermo_line(engine, vars)?;
                 engine.out.line(&line);
             }
             write_dumps(engine, false)?;
-            if let Some(bar) = &bar {
-                let done = engine.step - start_step;
-                if done % 200 == 0 || engine.step == last {
-                    let rate = (done as f64) * engine.scene.particles.len() as f64 / started.elapsed().as_secs_f64().max(1e-9);
-                    bar.set_position(done);
-                    bar.set_message(format!("t = {:.4e} s  {:.3e} particle-steps/s", engine.time(), rate));
-                }
+            let (step, time, n) = (engine.step, engine.time(), engine.scene.particles.len());
+            if let Some(p) = engine.out.progress.as_mut() {
+                p.step(step, time, n);
             }
+            crate::signal::check(engine.step)?;
         }
         Ok(())
     })();
-    if let Some(bar) = bar {
-        bar.finish_and_clear();
-    }
     engine.out.flush();
     result?;
+    // Finish::end: the loop summary always, the statistics only with `post yes`.
+    let elapsed = started.elapsed().as_secs_f64();
+    engine.out.line(&format!(
+        "Loop time of {} on 1 procs for {} steps with {} atoms, finish time {}",
+        crate::output::cformat::format_g(elapsed, 6),
+        opts.steps,
+        engine.scene.particles.len(),
+        ctime_now()
+    ));
     if opts.post {
-        let elapsed = started.elapsed().as_secs_f64();
-        engine.out.line(&format!(
-            "Loop time of {} on 1 procs for {} steps with {} atoms",
-            crate::output::cformat::format_g(elapsed, 6),
-            opts.steps,
-            engine.scene.particles.len()
-        ));
         engine.out.line(&format!("Total # of neighbors = {}", engine.state.contacts.pairs.len()));
         engine.out.line(&format!("Particle-particle contacts = {}", engine.state.contacts.active_count()));
         engine.out.line(&format!("Neighbor list builds = {}", engine.state.builds));
@@ -308,16 +454,32 @@ pub fn run(engine: &mut Engine, opts: RunOptions, vars: Option<VariableReader>) 
     Ok(())
 }
 
+/// The local time as C's `ctime` prints it (without the newline), for the loop summary.
+fn ctime_now() -> String {
+    let mut buf = [0 as libc::c_char; 64];
+    // SAFETY: `time` accepts a null pointer; `localtime_r` writes into the `tm` we own;
+    // `strftime` writes at most `buf.len()` bytes, NUL-terminated, into `buf`.
+    unsafe {
+        let now = libc::time(std::ptr::null_mut());
+        let mut tm: libc::tm = std::mem::zeroed();
+        if libc::localtime_r(&now, &mut tm).is_null() {
+            return String::new();
+        }
+        let n = libc::strftime(buf.as_mut_ptr(), buf.len(), c"%a %b %e %H:%M:%S %Y".as_ptr(), &tm);
+        String::from_utf8_lossy(std::slice::from_raw_parts(buf.as_ptr() as *const u8, n)).into_owned()
+    }
+}
+
 /// One time step.
-pub fn one_step(engine: &mut Engine) -> Result<(), String> {
+pub fn one_step(engine: &mut Engine, vars: Option<VariableReader>) -> Result<(), String> {
     engine.step += 1;
     each_fix(engine, true, |f, ctx| f.initial_integrate(ctx));
     engine.state.ago += 1;
     let ago = engine.state.ago;
     let mut rebuild_now = engine.state.force_rebuild;
     if !rebuild_now {
-        let Engine { fixes, scene, settings, step, .. } = &mut *engine;
-        let ctx = FixContext { scene, dt: settings.dt, step: *step, skin: settings.skin, update: true };
+        let Engine { fixes, scene, settings, step, out, .. } = &mut *engine;
+        let ctx = FixContext { scene, out, dt: settings.dt, step: *step, skin: settings.skin, update: true };
         rebuild_now = fixes.iter().any(|f| f.wants_rebuild(&ctx));
     }
     let s = &engine.settings;
@@ -325,10 +487,10 @@ pub fn one_step(engine: &mut Engine) -> Result<(), String> {
         rebuild_now = !s.neigh_check || engine.state.trigger.moved_too_far(&engine.scene.particles.x);
     }
     if rebuild_now {
-        rebuild(engine)?;
+        rebuild(engine, Sort::Step)?;
     }
     compute_forces(engine, true);
     each_fix(engine, true, |f, ctx| f.final_integrate(ctx));
-    each_fix_result(engine, true, |f, ctx| f.end_of_step(ctx))?;
+    end_of_step(engine, vars, false)?;
     check_finite(engine)
 }

@@ -1,0 +1,221 @@
+//! eepa-dem's restart files (`write_restart FILE`, `read_restart FILE`): a versioned binary
+//! format, every number stored as its bits, so a deck resumed from a restart runs bit for bit
+//! like one that did not stop.
+//!
+//! Layout (little-endian): the magic line `EEPA-DEM RESTART\n`, a format version (u32), then
+//! the step and time (step, time origin, its step, dt), the atom sort settings and schedule,
+//! the box (bounds, initial bounds,
+//! boundary styles, number of atom types), the groups, every particle quantity (IDs, types,
+//! masks, positions, velocities, spins, forces, torques, radii, densities, masses), the
+//! particle–particle contact list with every contact's history and contact flag (pairs by
+//! particle ID), and the state of each fix that keeps one, by fix ID and style: meshes
+//! (current node positions, reference point, force totals), wall contact histories (primitive
+//! walls per particle, mesh walls per particle and triangle), insertion fixes (random streams,
+//! counts, schedule).
+//!
+//! What a restart does not keep, as in LIGGGHTS: the deck's settings (`neighbor`,
+//! `neigh_modify`, `timestep` — dt is kept for the time, the deck sets it again —,
+//! `hard_particles`, `communicate`), regions, materials, the pair style, computes, dumps,
+//! thermo settings and variables. The deck re-creates its fixes after `read_restart`; a fix
+//! created with the same ID and style as one in the file takes that fix's state (LIGGGHTS'
+//! `Modify::add_fix` calling `Fix::restart`), which is how a mesh comes back where the run
+//! left it and a wall keeps its contacts' shear history. States not claimed before the next
+//! run's set-up are dropped (LIGGGHTS' `restart_deallocate`). The contact history of particle
+//! pairs is kept with the particles and used by the next `pair_style gran` whose history has
+//! the same layout.
+
+use crate::engine::Engine;
+use crate::scene::{Boundary, Domain};
+use crate::state::codec::{Reader, Writer};
+
+const MAGIC: &[u8] = b"EEPA-DEM RESTART\n";
+/// Bumped whenever the layout changes; older files are refused with a clear message.
+pub const VERSION: u32 = 1;
+
+/// A fix's state read from a restart file, waiting for the deck to re-create the fix.
+#[derive(Clone, Debug)]
+pub struct SavedFix {
+    pub id: String,
+    pub style: String,
+    pub data: Vec<u8>,
+}
+
+fn boundary_code(b: Boundary) -> u8 {
+    match b {
+        Boundary::Fixed => 0,
+        Boundary::Shrink => 1,
+        Boundary::ShrinkMin => 2,
+    }
+}
+
+fn boundary_of(code: u8) -> Result<Boundary, String> {
+    match code {
+        0 => Ok(Boundary::Fixed),
+        1 => Ok(Boundary::Shrink),
+        2 => Ok(Boundary::ShrinkMin),
+        other => Err(format!("restart file is corrupt (boundary code {other})")),
+    }
+}
+
+/// Write the engine's state to `path`.
+pub fn write(engine: &Engine, path: &str) -> Result<(), String> {
+    let domain = engine.scene.domain().map_err(|_| "Write_restart command before simulation box is defined".to_string())?;
+    let mut w = Writer::default();
+    w.bytes.extend_from_slice(MAGIC);
+    w.u32(VERSION);
+    w.u64(engine.step);
+    w.f64(engine.time_origin);
+    w.u64(engine.time_origin_step);
+    w.f64(engine.settings.dt);
+    // LIGGGHTS keeps the sort settings in its restart header; the schedule makes a resumed
+    // run sort when the uninterrupted one would.
+    w.u64(engine.settings.sort_every);
+    w.f64(engine.settings.sort_binsize);
+    w.u64(engine.state.next_sort);
+    for v in [domain.lo, domain.hi, domain.lo_initial, domain.hi_initial] {
+        w.vec3(v);
+    }
+    for side in domain.boundary.iter().flatten() {
+        w.u8(boundary_code(*side));
+    }
+    w.u64(domain.ntypes as u64);
+    w.u64(engine.groups.len() as u64);
+    for g in &engine.groups {
+        w.str(g);
+    }
+    let p = &engine.scene.particles;
+    w.u32s(&p.id);
+    w.u32s(&p.kind);
+    w.u32s(&p.mask);
+    for v in [&p.x, &p.v, &p.omega, &p.f, &p.torque] {
+        w.vec3s(v);
+    }
+    for v in [&p.radius, &p.density, &p.mass] {
+        w.f64s(v);
+    }
+    // Contacts, by particle ID: indices may belong to the list's last build.
+    let c = &engine.state.contacts;
+    let ids = &engine.state.ids_at_build;
+    w.u64(c.stride as u64);
+    let mut pairs = Vec::with_capacity(2 * c.pairs.len());
+    for pair in &c.pairs {
+        match (ids.get(pair[0] as usize), ids.get(pair[1] as usize)) {
+            (Some(&a), Some(&b)) => pairs.extend([a, b]),
+            _ => return Err("write_restart: the contact list does not match the particles (internal error)".into()),
+        }
+    }
+    w.u32s(&pairs);
+    w.f64s(&c.history);
+    w.u64(c.touched.len() as u64);
+    for &t in &c.touched {
+        w.bool(t);
+    }
+    let states: Vec<(String, String, Vec<u8>)> = engine
+        .fixes
+        .iter()
+        .filter_map(|f| f.save_state(&engine.scene).map(|s| (f.id().to_string(), f.style().to_string(), s)))
+        .collect();
+    w.u64(states.len() as u64);
+    for (id, style, data) in &states {
+        w.str(id);
+        w.str(style);
+        w.blob(data);
+    }
+    // Write whole or not at all: a stopped run must not leave half a restart file.
+    let tmp = format!("{path}.part");
+    std::fs::write(&tmp, &w.bytes).map_err(|e| format!("Cannot open restart file {path}: {e}"))?;
+    std::fs::rename(&tmp, path).map_err(|e| format!("Cannot write restart file {path}: {e}"))
+}
+
+/// Read `path` into a fresh engine state (no box may exist yet).
+pub fn read(engine: &mut Engine, path: &str) -> Result<(), String> {
+    if engine.scene.domain.is_some() {
+        return Err("Cannot read_restart after simulation box is defined".into());
+    }
+    let bytes = std::fs::read(path).map_err(|e| format!("Cannot open restart file {path}: {e}"))?;
+    if !bytes.starts_with(MAGIC) {
+        return Err(format!("{path} is not an eepa-dem restart file (LIGGGHTS' binary restart files are not readable; use write_data/read_data to exchange packings)"));
+    }
+    let mut r = Reader::new(&bytes[MAGIC.len()..], &format!("restart file {path}"));
+    let version = r.u32()?;
+    if version != VERSION {
+        return Err(format!("{path} has restart format version {version}, this eepa-dem reads version {VERSION}"));
+    }
+    let step = r.u64()?;
+    let time_origin = r.f64()?;
+    let time_origin_step = r.u64()?;
+    let dt = r.f64()?;
+    let (sort_every, sort_binsize, next_sort) = (r.u64()?, r.f64()?, r.u64()?);
+    let (lo, hi, lo_initial, hi_initial) = (r.vec3()?, r.vec3()?, r.vec3()?, r.vec3()?);
+    let mut boundary = [[Boundary::Fixed; 2]; 3];
+    for side in boundary.iter_mut().flatten() {
+        *side = boundary_of(r.u8()?)?;
+    }
+    let ntypes = r.u64()? as usize;
+    let ngroups = r.u64()? as usize;
+    let groups = (0..ngroups).map(|_| r.str()).collect::<Result<Vec<_>, _>>()?;
+    let p = crate::scene::particles::Particles {
+        id: r.u32s()?,
+        kind: r.u32s()?,
+        mask: r.u32s()?,
+        x: r.vec3s()?,
+        v: r.vec3s()?,
+        omega: r.vec3s()?,
+        f: r.vec3s()?,
+        torque: r.vec3s()?,
+        radius: r.f64s()?,
+        density: r.f64s()?,
+        mass: r.f64s()?,
+    };
+    let n = p.id.len();
+    if [p.kind.len(), p.mask.len(), p.x.len(), p.v.len(), p.omega.len(), p.f.len(), p.torque.len(), p.radius.len(), p.density.len(), p.mass.len()]
+        .iter()
+        .any(|&l| l != n)
+    {
+        return Err(format!("restart file {path} is corrupt (particle arrays of different lengths)"));
+    }
+    let stride = r.u64()? as usize;
+    let id_pairs = r.u32s()?;
+    let history = r.f64s()?;
+    let ntouched = r.u64()? as usize;
+    let touched = (0..ntouched).map(|_| r.bool()).collect::<Result<Vec<_>, _>>()?;
+    let index: std::collections::HashMap<u32, u32> = p.id.iter().enumerate().map(|(i, &id)| (id, i as u32)).collect();
+    let mut pairs = Vec::with_capacity(id_pairs.len() / 2);
+    for ab in id_pairs.chunks(2) {
+        match (ab.first().and_then(|a| index.get(a)), ab.get(1).and_then(|b| index.get(b))) {
+            (Some(&i), Some(&j)) => pairs.push([i, j]),
+            _ => return Err(format!("restart file {path} is corrupt (a contact names a missing particle)")),
+        }
+    }
+    let nstates = r.u64()? as usize;
+    let mut states = Vec::with_capacity(nstates);
+    for _ in 0..nstates {
+        let id = r.str()?;
+        let style = r.str()?;
+        let data = r.blob()?.to_vec();
+        states.push(SavedFix { id, style, data });
+    }
+    if !r.at_end() {
+        return Err(format!("restart file {path} is corrupt (data after the end)"));
+    }
+    // Everything read: now change the engine.
+    engine.step = step;
+    engine.time_origin = time_origin;
+    engine.time_origin_step = time_origin_step;
+    engine.settings.dt = dt;
+    engine.settings.sort_every = sort_every;
+    engine.settings.sort_binsize = sort_binsize;
+    engine.state.next_sort = next_sort;
+    engine.settings.atom_style = true;
+    engine.settings.units = true;
+    engine.scene.boundary = Some(boundary);
+    engine.scene.domain = Some(Domain { lo, hi, lo_initial, hi_initial, boundary, ntypes });
+    engine.groups = groups;
+    engine.scene.particles = p;
+    engine.state.contacts.restore(stride, pairs, history, touched, n)?;
+    engine.state.ids_at_build = engine.scene.particles.id.clone();
+    engine.state.force_rebuild = true;
+    engine.restart_states = states;
+    engine.has_run = false;
+    Ok(())
+}
