@@ -133,6 +133,16 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     }
+    // One engine alone (the main job: the test in the mini-solver) has nothing to compare:
+    // report its numbers against the paper and succeed.
+    let compared = outcome.verdicts.iter().any(|v| !v.ratio.is_empty());
+    if !compared {
+        for p in &outcome.problems {
+            eprintln!("[eepa-validate] note: {p}");
+        }
+        eprintln!("[eepa-validate] one engine: no cross-engine comparison (see summary.md for the results against the paper)");
+        return ExitCode::SUCCESS;
+    }
     for v in &outcome.verdicts {
         let ratios: Vec<String> = v
             .ratio
