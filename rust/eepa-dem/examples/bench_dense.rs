@@ -3,19 +3,41 @@
 //! history, rolling_friction cdt, Hertz walls, dt 1e-6 s).
 //!
 //! ```text
-//! cargo run --release -p eepa-dem --example bench_dense -- [--settle N] [--steps M] [--repeat K]
+//! cargo run --release -p eepa-dem --example bench_dense -- [--settle N] [--steps M] [--repeat K] [--model edinburgh|eepa]
 //! ```
 //!
 //! 1. A loose random fill in a 6.5 mm cylinder settles under gravity for N steps (eepa-dem).
 //! 2. The settled positions become a deck both engines run: `run 1000` to set up and warm up,
 //!    then `run M`, whose LIGGGHTS-style "Loop time" is read.
-//! 3. Each engine runs K times (eepa-dem with 1 and 2 threads); the fastest run counts, to be
-//!    robust against other load on the machine (the load average is printed).
+//! 3. K rounds, each running every engine once in turn (LIGGGHTS, eepa-dem on 1 and on 2
+//!    threads), so that load from other jobs on a shared machine falls on all of them alike.
 //!
-//! Prints particle-steps/s for each engine and the ratios.
+//! Prints, per engine, the median and the fastest of the K loop times as particle-steps/s, and
+//! the ratios of the medians. `--model eepa` runs the project's law instead (`model eepa
+//! tangential history rolling_friction edem`, the paper's decks' choice; LIGGGHTS through
+//! target/release/liggghts-eepa, built by `cargo build --release -p eepa-liggghts`).
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
+
+const MATERIALS_EEPA: &str = "\
+fix m1 all property/global youngsModulus peratomtype 2.6e10 2.6e10
+fix m2 all property/global poissonsRatio peratomtype 0.3 0.3
+fix m3 all property/global coefficientRestitution peratomtypepair 2 0.5 0.5 0.5 0.5
+fix m4 all property/global coefficientFriction peratomtypepair 2 0.7 0.4 0.4 0.4
+fix m5 all property/global coefficientRollingFriction peratomtypepair 2 0.85 0.0 0.0 0.0
+fix m6 all property/global eepaLoadingStiffness peratomtypepair 2 1000 1000 1000 1000
+fix m7 all property/global eepaUnloadingStiffness peratomtypepair 2 25000 25000 25000 25000
+fix m8 all property/global eepaAdhesionStiffness peratomtypepair 2 600 600 600 600
+fix m9 all property/global eepaOverlapExponent peratomtypepair 2 1 1 1 1
+fix m10 all property/global eepaAdhesionExponent peratomtypepair 2 1 1 1 1
+fix m11 all property/global eepaPullOffForce peratomtypepair 2 0 0 0 0
+fix m12 all property/global eepaTangentialStiffnessRatio peratomtypepair 2 0.2857142857142857 0.2857142857142857 0.2857142857142857 0.2857142857142857
+pair_style gran model eepa tangential history rolling_friction edem
+pair_coeff * *
+fix base all wall/gran model hertz tangential history primitive type 2 zplane 0.0
+fix tube all wall/gran model hertz tangential history primitive type 2 zcylinder 0.0065 0 0
+";
 
 const MATERIALS: &str = "\
 fix m1 all property/global youngsModulus peratomtype 2.6e10 2.6e10
@@ -36,11 +58,11 @@ fix base all wall/gran model hertz tangential history primitive type 2 zplane 0.
 fix tube all wall/gran model hertz tangential history primitive type 2 zcylinder 0.0065 0 0
 ";
 
-fn head(top: f64) -> String {
+fn head(top: f64, materials: &str) -> String {
     format!(
         "atom_style granular\natom_modify map array\nboundary m m m\nnewton off\ncommunicate single vel yes\n\
          units si\nhard_particles yes\nregion domain block -0.0068 0.0068 -0.0068 0.0068 -0.0005 {top:.6} units box\n\
-         create_box 2 domain\nneighbor 0.0002 bin\nneigh_modify delay 0\ntimestep 1e-6\n{MATERIALS}"
+         create_box 2 domain\nneighbor 0.0002 bin\nneigh_modify delay 0\ntimestep 1e-6\n{materials}"
     )
 }
 
@@ -75,7 +97,7 @@ fn fill_deck(settle: u32, dump: &str) -> String {
         }
         z += 1.5e-3;
     }
-    let mut s = head(z + 2e-3);
+    let mut s = head(z + 2e-3, MATERIALS);
     for p in &pos {
         s.push_str(&format!("create_atoms 1 single {:.9e} {:.9e} {:.9e} units box\n", p[0], p[1], p[2]));
     }
@@ -85,9 +107,9 @@ fn fill_deck(settle: u32, dump: &str) -> String {
 }
 
 /// The bench deck: the settled positions, then a warm-up run and the measured run.
-fn bench_deck(positions: &[[f64; 3]], steps: u32) -> String {
+fn bench_deck(positions: &[[f64; 3]], steps: u32, materials: &str) -> String {
     let top = positions.iter().map(|p| p[2]).fold(0.0, f64::max) + 2e-3;
-    let mut s = head(top);
+    let mut s = head(top, materials);
     for p in positions {
         s.push_str(&format!("create_atoms 1 single {:.12e} {:.12e} {:.12e} units box\n", p[0], p[1], p[2]));
     }
@@ -124,6 +146,7 @@ fn main() {
     let mut settle = 120_000u32;
     let mut steps = 10_000u32;
     let mut repeat = 3u32;
+    let mut eepa = false;
     let args: Vec<String> = std::env::args().skip(1).collect();
     let mut i = 0;
     while i < args.len() {
@@ -132,7 +155,14 @@ fn main() {
             "--settle" => settle = value(),
             "--steps" => steps = value(),
             "--repeat" => repeat = value(),
-            other => panic!("unknown argument {other} (--settle N --steps M --repeat K)"),
+            "--model" => {
+                eepa = match args.get(i + 1).map(String::as_str) {
+                    Some("eepa") => true,
+                    Some("edinburgh") => false,
+                    other => panic!("--model eepa|edinburgh, not {other:?}"),
+                }
+            }
+            other => panic!("unknown argument {other} (--settle N --steps M --repeat K --model edinburgh|eepa)"),
         }
         i += 2;
     }
@@ -151,15 +181,23 @@ fn main() {
         std::fs::rename(dir.join("settle.dump"), &packing).unwrap();
     }
     let positions = last_positions(&packing);
-    std::fs::write(dir.join("in.bench"), bench_deck(&positions, steps)).unwrap();
+    std::fs::write(dir.join("in.bench"), bench_deck(&positions, steps, if eepa { MATERIALS_EEPA } else { MATERIALS })).unwrap();
     let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
-    println!("dense deck: {} spheres, {steps} measured steps, best of {repeat}; load average {}", positions.len(), load.trim());
+    println!(
+        "dense deck ({}): {} spheres, {steps} measured steps, {repeat} interleaved rounds; load average {}",
+        if eepa { "eepa + history + edem" } else { "edinburgh/stiffness + history + cdt" },
+        positions.len(),
+        load.trim()
+    );
 
     let mut results: Vec<(String, f64)> = Vec::new();
     let have_liggghts = Command::new("sh").args(["-c", "command -v liggghts"]).output().map(|o| o.status.success()).unwrap_or(false);
+    let launcher = exe.parent().unwrap().parent().unwrap().join("liggghts-eepa");
     let mut engines: Vec<(String, Command)> = Vec::new();
-    if have_liggghts {
-        let mut c = Command::new("liggghts");
+    if eepa && !launcher.exists() {
+        println!("{} not found: build it with cargo build --release -p eepa-liggghts", launcher.display());
+    } else if have_liggghts {
+        let mut c = Command::new(if eepa { launcher.as_os_str() } else { "liggghts".as_ref() });
         c.args(["-in", "in.bench", "-screen", "/dev/null", "-log", "log.liggghts"]);
         engines.push(("LIGGGHTS 3.8 (1 core)".into(), c));
     } else {
@@ -170,24 +208,32 @@ fn main() {
         c.env("RAYON_NUM_THREADS", threads).args(["-in", "in.bench", "-screen", "none", "-log", &format!("log.dem{threads}")]);
         engines.push((format!("eepa-dem ({threads} thread{})", if threads == "1" { "" } else { "s" }), c));
     }
-    for (name, mut cmd) in engines {
-        let log = if name.starts_with("LIGGGHTS") { "log.liggghts".to_string() } else { format!("log.dem{}", &name[10..11]) };
-        let mut best = f64::INFINITY;
-        for _ in 0..repeat {
+    let log_of = |name: &str| if name.starts_with("LIGGGHTS") { "log.liggghts".to_string() } else { format!("log.dem{}", &name[10..11]) };
+    let mut times: Vec<Vec<f64>> = vec![Vec::new(); engines.len()];
+    for _ in 0..repeat {
+        for ((name, cmd), t) in engines.iter_mut().zip(times.iter_mut()) {
+            let log = log_of(name);
             let ok = cmd.current_dir(&dir).output().unwrap().status.success();
             assert!(ok, "{name} failed, see {}", dir.join(&log).display());
-            best = best.min(loop_time(&dir.join(&log)).expect("a Loop time line"));
+            t.push(loop_time(&dir.join(&log)).expect("a Loop time line"));
         }
-        let rate = positions.len() as f64 * steps as f64 / best;
-        println!("{name:24} {best:8.3} s  {rate:.3e} particle-steps/s");
-        if let Some(c) = contacts(&dir.join(&log)) {
+    }
+    for ((name, _), t) in engines.iter().zip(times.iter_mut()) {
+        t.sort_by(f64::total_cmp);
+        let median = if t.len() % 2 == 1 { t[t.len() / 2] } else { 0.5 * (t[t.len() / 2 - 1] + t[t.len() / 2]) };
+        let rate = |s: f64| positions.len() as f64 * steps as f64 / s;
+        println!("{name:24} median {median:7.3} s  {:.3e} particle-steps/s   (fastest {:.3} s, {:.3e})", rate(median), t[0], rate(t[0]));
+        if let Some(c) = contacts(&dir.join(log_of(name))) {
             println!("{:24} {c}", "");
         }
-        results.push((name, rate));
+        results.push((name.clone(), rate(median)));
+    }
+    if let (Some(one), Some(two)) = (results.iter().find(|(n, _)| n.ends_with("(1 thread)")), results.iter().find(|(n, _)| n.ends_with("threads)"))) {
+        println!("eepa-dem 2 threads / 1 thread = {:.2} (medians)", two.1 / one.1);
     }
     if let Some((_, base)) = results.iter().find(|(n, _)| n.starts_with("LIGGGHTS")).cloned() {
         for (name, rate) in results.iter().filter(|(n, _)| !n.starts_with("LIGGGHTS")) {
-            println!("{name} / LIGGGHTS = {:.2}", rate / base);
+            println!("{name} / LIGGGHTS = {:.2} (medians)", rate / base);
         }
     }
 }

@@ -41,6 +41,8 @@ pub enum Branch {
 
 /// The powers of the overlap a law needs, chosen once per run (see [`crate::with_shape`]).
 pub trait Exponents: Copy {
+    /// n = χ = 1: every power is the overlap itself (lets engines pick n = 1 kernels).
+    const LINEAR: bool = false;
     /// δ^n.
     fn pow_n(self, overlap: f64) -> f64;
     /// δ^χ, given δ and δ^n.
@@ -87,6 +89,7 @@ impl PowerChi {
 }
 
 impl Exponents for Linear {
+    const LINEAR: bool = true;
     #[inline(always)]
     fn pow_n(self, overlap: f64) -> f64 {
         overlap

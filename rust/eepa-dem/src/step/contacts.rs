@@ -8,11 +8,9 @@
 
 use eepa_law::Vec3;
 
-/// What one pair produced in the last force evaluation.
+/// What one overlapping pair produces: the force on i and both torques.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct PairOutput {
-    /// The spheres overlapped and the forces below apply.
-    pub active: bool,
     /// Force on i, N (j receives −force).
     pub force: Vec3,
     /// Torque on i, N m.
@@ -33,14 +31,47 @@ pub struct PairContacts {
     pub history: Vec<f64>,
     /// LIGGGHTS' contact flag: the pair touched since the last rebuild, its history is live.
     pub touched: Vec<bool>,
-    /// Per-pair results of the last force evaluation.
-    pub output: Vec<PairOutput>,
+    /// The pair overlapped in the last force evaluation.
+    pub active: Vec<bool>,
+    /// The pair list cut into blocks for the force loop (see `force::pair_forces`).
+    pub blocks: Vec<Block>,
     /// For particle p, `incidence[incidence_start[p]..incidence_start[p+1]]` lists its pairs in
     /// ascending order, as `2·k` (p is i of pair k) or `2·k + 1` (p is j).
     pub incidence_start: Vec<u32>,
     pub incidence: Vec<u32>,
-    /// Scratch: the overlapping pairs of the current evaluation.
+}
+
+/// A run of consecutive listed pairs that the force loop sums on its own.
+#[derive(Clone, Debug, Default)]
+pub struct Block {
+    /// Its pairs, `pairs[range]` of the list.
+    pub pairs: std::ops::Range<usize>,
+    /// The particle indices its pairs touch lie in this range.
+    pub touches: std::ops::Range<usize>,
+    /// Force and torque sums by particle index, valid over `touches` (unused by block 0,
+    /// which sums straight into the particles' arrays).
+    pub force: Vec<Vec3>,
+    pub torque: Vec<Vec3>,
+    /// Scratch: the block's overlapping pairs in the current evaluation.
     pub hits: Vec<u32>,
+}
+
+/// The blocks of a sorted pair list: ⌈len / target⌉ blocks of (nearly) equal length, a
+/// function of the list alone, never of the thread count.
+pub fn blocks(pairs: &[[u32; 2]], target: usize) -> Vec<Block> {
+    let count = pairs.len().div_ceil(target.max(1)).max(1);
+    let mut out = Vec::with_capacity(count);
+    let mut start = 0;
+    for b in 0..count {
+        let end = pairs.len() * (b + 1) / count;
+        let range = start..end;
+        let slice = &pairs[range.clone()];
+        let first = slice.first().map_or(0, |p| p[0] as usize);
+        let last = slice.iter().map(|p| p[1] as usize).max().map_or(first, |m| m + 1);
+        out.push(Block { pairs: range, touches: first..last, force: Vec::new(), torque: Vec::new(), hits: Vec::new() });
+        start = end;
+    }
+    out
 }
 
 impl PairContacts {
@@ -122,7 +153,8 @@ impl PairContacts {
                 fill[p as usize] += 1;
             }
         }
-        self.output = vec![PairOutput::default(); pairs.len()];
+        self.active = vec![false; pairs.len()];
+        self.blocks = blocks(&pairs, crate::step::force::BLOCK_PAIRS);
         self.constants.clear();
         self.pairs = pairs;
         self.history = history;
@@ -150,7 +182,7 @@ impl PairContacts {
 
     /// Number of pairs that overlapped in the last force evaluation.
     pub fn active_count(&self) -> usize {
-        self.output.iter().filter(|o| o.active).count()
+        self.active.iter().filter(|&&a| a).count()
     }
 }
 

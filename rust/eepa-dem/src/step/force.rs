@@ -1,24 +1,25 @@
 //! Force evaluation: the particle-pair loop and the contact kernels it is monomorphised over.
 //!
-//! The pair loop is two passes, both parallel and both independent of the thread count:
-//! 1. every listed pair computes its contact (reading positions, writing only its own history
-//!    and its own [`PairOutput`]);
-//! 2. every particle sums its pairs' outputs in ascending pair order (its incidence list).
+//! The pair loop runs over blocks of the pair list, each summing its contacts in ascending
+//! pair order into its own accumulators, which are then added in block order: the same bits
+//! for any thread count (see [`pair_forces`]).
 //!
 //! The kernel is chosen once per evaluation by [`with_kernel`]; inside the loops nothing is
 //! dispatched per contact except the constant sub-model branches of the law.
 
 use eepa_law::native::{self, NativeNormal};
-use eepa_law::{pair_kinematics, with_shape, Bodies, ContactForces, Exponents, Kinematics, Vec3};
+use eepa_law::contact::{RollingKind, TangentialKind};
+use eepa_law::{pair_kinematics, with_shape, Bodies, ContactForces, Exponents, Kinematics, TangentialModel, Vec3};
 use rayon::prelude::*;
 
 use crate::scene::materials::{NormalLaws, ResolvedGran, Table};
+use crate::step::batch;
 use crate::step::contacts::{PairContacts, PairOutput};
 
-/// Pairs per parallel task.
-const CHUNK: usize = 512;
-/// Below this many pairs / particles the loops run on the calling thread.
-const PARALLEL_MIN: usize = 4096;
+
+/// Target size of a block of the pair list (see [`pair_forces`]): large enough that a block
+/// pays for its buffers, small enough for two cores to share a 2,500-sphere packing.
+pub const BLOCK_PAIRS: usize = 4096;
 
 /// One contact model, for particle pairs and for a sphere against a wall.
 pub trait ContactKernel: Sync {
@@ -34,20 +35,121 @@ pub trait ContactKernel: Sync {
     #[allow(clippy::too_many_arguments)]
     fn pair(&self, itype: u32, jtype: u32, kin: &Kinematics, bodies: &Bodies, constants: [f64; 3], dt: f64, history: &mut [f64], update: bool) -> ContactForces;
 
+    /// The constants of the batched form of this kernel for two contacts of types
+    /// (it[k], jt[k]) (see [`batch`]), or `None` if it has none. Constant per kernel type.
+    #[inline(always)]
+    fn batch_params(&self, it: [u32; 2], jt: [u32; 2]) -> Option<(batch::Params, bool)> {
+        let _ = (it, jt);
+        None
+    }
+
+    /// Whether [`ContactKernel::batch_params`] gives `Some` (constant per kernel type).
+    #[inline(always)]
+    fn batched(&self) -> bool {
+        false
+    }
+
     /// Forces of a sphere of type `itype`, radius `radius`, spin `omega`, mass `mass` on a wall.
     #[allow(clippy::too_many_arguments)]
     fn wall(&self, itype: u32, kin: &Kinematics, radius: f64, omega: Vec3, mass: f64, dt: f64, history: &mut [f64], update: bool) -> ContactForces;
 }
 
+/// How a kernel reads its tangential and rolling sub-models: from the table ([`AnySub`]) or
+/// fixed as types ([`FixedSub`]), so that the compiler drops the other models' code.
+pub trait SubKinds: Copy + Sync {
+    /// The (tangential, rolling) models fixed by the type, if any.
+    const FIXED: Option<(native::Tangent, eepa_law::RollingModel)> = None;
+    fn fix(s: native::SubModels) -> native::SubModels;
+}
+
+/// The sub-models as the table says.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct AnySub;
+
+impl SubKinds for AnySub {
+    #[inline(always)]
+    fn fix(s: native::SubModels) -> native::SubModels {
+        s
+    }
+}
+
+/// Tangential model `T` and rolling model `R` for every pair (the table's coefficients).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct FixedSub<T, R>(std::marker::PhantomData<(T, R)>);
+
+impl<T: TangentialKind + Sync, R: RollingKind + Sync> SubKinds for FixedSub<T, R> {
+    const FIXED: Option<(native::Tangent, eepa_law::RollingModel)> = Some((
+        match T::MODEL {
+            TangentialModel::Off => native::Tangent::Off,
+            TangentialModel::History => native::Tangent::History,
+            TangentialModel::NoHistory => native::Tangent::NoHistory,
+        },
+        R::MODEL,
+    ));
+    #[inline(always)]
+    fn fix(s: native::SubModels) -> native::SubModels {
+        match Self::FIXED {
+            Some((tangential, rolling)) => native::SubModels { tangential, rolling, ..s },
+            None => s,
+        }
+    }
+}
+
+/// The sub-model table of a style, read through `S`.
+#[derive(Clone, Copy, Debug)]
+pub struct SubTable<'a, S> {
+    table: &'a Table<native::SubModels>,
+    kinds: std::marker::PhantomData<S>,
+}
+
+impl<'a, S: SubKinds> SubTable<'a, S> {
+    pub fn new(table: &'a Table<native::SubModels>) -> Self {
+        SubTable { table, kinds: std::marker::PhantomData }
+    }
+    #[inline(always)]
+    pub fn get(&self, itype: u32, jtype: u32) -> native::SubModels {
+        S::fix(*self.table.get(itype, jtype))
+    }
+    #[inline(always)]
+    pub fn get_wall(&self, itype: u32) -> native::SubModels {
+        S::fix(*self.table.get_wall(itype))
+    }
+}
+
+/// The (tangential, rolling) models shared by every entry of a sub-model table, if they are
+/// shared (a pair style's always are: LIGGGHTS has one per style).
+pub fn uniform_subs(table: &Table<native::SubModels>) -> Option<(native::Tangent, eepa_law::RollingModel)> {
+    let first = table.values.first()?;
+    table
+        .values
+        .iter()
+        .all(|s| s.tangential == first.tangential && s.rolling == first.rolling)
+        .then_some((first.tangential, first.rolling))
+}
+
 /// `edinburgh/stiffness` (fixKc on) with LIGGGHTS' sub-models.
-pub struct Edinburgh<'a, E> {
+pub struct Edinburgh<'a, E, S> {
     pub params: &'a Table<native::EdinburghStiffness>,
-    pub sub: &'a Table<native::SubModels>,
+    pub sub: SubTable<'a, S>,
     pub exponents: E,
     pub wall: bool,
 }
 
-impl<E: Exponents + Sync> ContactKernel for Edinburgh<'_, E> {
+impl<E: Exponents + Sync, S: SubKinds> ContactKernel for Edinburgh<'_, E, S> {
+    #[inline(always)]
+    fn batched(&self) -> bool {
+        E::LINEAR && matches!(S::FIXED, Some((native::Tangent::History, eepa_law::RollingModel::Cdt | eepa_law::RollingModel::Off)))
+    }
+    #[inline(always)]
+    fn batch_params(&self, it: [u32; 2], jt: [u32; 2]) -> Option<(batch::Params, bool)> {
+        if !self.batched() {
+            return None;
+        }
+        let cdt = matches!(S::FIXED, Some((_, eepa_law::RollingModel::Cdt)));
+        let (s0, s1) = (self.sub.get(it[0], jt[0]), self.sub.get(it[1], jt[1]));
+        let p = [self.params.get(it[0], jt[0]), self.params.get(it[1], jt[1])];
+        Some((batch::Params::new(p, [s0.friction, s1.friction], [s0.rolling_friction, s1.rolling_friction]), cdt))
+    }
     fn pair_constants(&self, it: u32, jt: u32, mi: f64, mj: f64, ri: f64, rj: f64) -> [f64; 3] {
         let meff = mi * mj / (mi + mj);
         [meff, self.params.get(it, jt).damping(meff), ri * rj / (ri + rj)]
@@ -56,42 +158,42 @@ impl<E: Exponents + Sync> ContactKernel for Edinburgh<'_, E> {
     fn pair(&self, it: u32, jt: u32, kin: &Kinematics, b: &Bodies, c: [f64; 3], dt: f64, h: &mut [f64], update: bool) -> ContactForces {
         let (normal_history, rest) = h.split_at_mut(1);
         let n = native::edinburgh_stiffness_damped(self.exponents, self.params.get(it, jt), kin.overlap, kin.normal_velocity, c[1], &mut normal_history[0]);
-        native::finish_pair_with_radius(self.sub.get(it, jt), &n, kin, b, c[2], dt, rest, update)
+        native::finish_pair_with_radius(&self.sub.get(it, jt), &n, kin, b, c[2], dt, rest, update)
     }
     #[inline(always)]
     fn wall(&self, it: u32, kin: &Kinematics, radius: f64, omega: Vec3, mass: f64, dt: f64, h: &mut [f64], update: bool) -> ContactForces {
         let (normal_history, rest) = h.split_at_mut(1);
         let n = native::edinburgh_stiffness(self.exponents, self.params.get_wall(it), kin.overlap, kin.normal_velocity, mass, &mut normal_history[0]);
-        native::finish_wall(self.sub.get_wall(it), &n, kin, radius, omega, dt, rest, update)
+        native::finish_wall(&self.sub.get_wall(it), &n, kin, radius, omega, dt, rest, update)
     }
 }
 
 /// `hooke/stiffness`.
-pub struct Hooke<'a> {
+pub struct Hooke<'a, S> {
     pub params: &'a Table<native::HookeStiffness>,
-    pub sub: &'a Table<native::SubModels>,
+    pub sub: SubTable<'a, S>,
 }
 
-impl ContactKernel for Hooke<'_> {
+impl<S: SubKinds> ContactKernel for Hooke<'_, S> {
     #[inline(always)]
     fn pair(&self, it: u32, jt: u32, kin: &Kinematics, b: &Bodies, c: [f64; 3], dt: f64, h: &mut [f64], update: bool) -> ContactForces {
         let n = native::hooke_stiffness(self.params.get(it, jt), kin.overlap, kin.normal_velocity, c[0]);
-        native::finish_pair_with_radius(self.sub.get(it, jt), &n, kin, b, c[2], dt, h, update)
+        native::finish_pair_with_radius(&self.sub.get(it, jt), &n, kin, b, c[2], dt, h, update)
     }
     #[inline(always)]
     fn wall(&self, it: u32, kin: &Kinematics, radius: f64, omega: Vec3, mass: f64, dt: f64, h: &mut [f64], update: bool) -> ContactForces {
         let n = native::hooke_stiffness(self.params.get_wall(it), kin.overlap, kin.normal_velocity, mass);
-        native::finish_wall(self.sub.get_wall(it), &n, kin, radius, omega, dt, h, update)
+        native::finish_wall(&self.sub.get_wall(it), &n, kin, radius, omega, dt, h, update)
     }
 }
 
 /// `hertz`.
-pub struct HertzKernel<'a> {
+pub struct HertzKernel<'a, S> {
     pub params: &'a Table<native::Hertz>,
-    pub sub: &'a Table<native::SubModels>,
+    pub sub: SubTable<'a, S>,
 }
 
-impl ContactKernel for HertzKernel<'_> {
+impl<S: SubKinds> ContactKernel for HertzKernel<'_, S> {
     #[inline(always)]
     fn pair_constants(&self, _it: u32, _jt: u32, mi: f64, mj: f64, ri: f64, rj: f64) -> [f64; 3] {
         let reff = ri * rj / (ri + rj);
@@ -100,25 +202,25 @@ impl ContactKernel for HertzKernel<'_> {
     #[inline(always)]
     fn pair(&self, it: u32, jt: u32, kin: &Kinematics, b: &Bodies, c: [f64; 3], dt: f64, h: &mut [f64], update: bool) -> ContactForces {
         let n = native::hertz(self.params.get(it, jt), c[1], kin.overlap, kin.normal_velocity, c[0]);
-        native::finish_pair_with_radius(self.sub.get(it, jt), &n, kin, b, c[2], dt, h, update)
+        native::finish_pair_with_radius(&self.sub.get(it, jt), &n, kin, b, c[2], dt, h, update)
     }
     #[inline(always)]
     fn wall(&self, it: u32, kin: &Kinematics, radius: f64, omega: Vec3, mass: f64, dt: f64, h: &mut [f64], update: bool) -> ContactForces {
         let n = native::hertz(self.params.get_wall(it), radius, kin.overlap, kin.normal_velocity, mass);
-        native::finish_wall(self.sub.get_wall(it), &n, kin, radius, omega, dt, h, update)
+        native::finish_wall(&self.sub.get_wall(it), &n, kin, radius, omega, dt, h, update)
     }
 }
 
 /// `eepa`: the project's law, with LIGGGHTS' sub-models on top as the shim runs it.
-pub struct Eepa<'a, E> {
+pub struct Eepa<'a, E, S> {
     pub laws: &'a Table<eepa_law::Law>,
-    pub sub: &'a Table<native::SubModels>,
+    pub sub: SubTable<'a, S>,
     pub exponents: E,
     pub tangential_damping: bool,
     pub eepa_friction_limit: bool,
 }
 
-impl<E: Exponents + Sync> Eepa<'_, E> {
+impl<E: Exponents + Sync, S: SubKinds> Eepa<'_, E, S> {
     #[inline(always)]
     fn normal(&self, law: &eepa_law::Law, kin: &Kinematics, meff: f64, max_overlap: &mut f64) -> NativeNormal {
         let n = eepa_law::normal_force(self.exponents, &law.normal, kin.overlap, kin.normal_velocity, meff, max_overlap);
@@ -126,31 +228,31 @@ impl<E: Exponents + Sync> Eepa<'_, E> {
     }
 }
 
-impl<E: Exponents + Sync> ContactKernel for Eepa<'_, E> {
+impl<E: Exponents + Sync, S: SubKinds> ContactKernel for Eepa<'_, E, S> {
     #[inline(always)]
     fn pair(&self, it: u32, jt: u32, kin: &Kinematics, b: &Bodies, c: [f64; 3], dt: f64, h: &mut [f64], update: bool) -> ContactForces {
         let (normal_history, rest) = h.split_at_mut(1);
         let n = self.normal(self.laws.get(it, jt), kin, c[0], &mut normal_history[0]);
-        native::finish_pair_with_radius(self.sub.get(it, jt), &n, kin, b, c[2], dt, rest, update)
+        native::finish_pair_with_radius(&self.sub.get(it, jt), &n, kin, b, c[2], dt, rest, update)
     }
     #[inline(always)]
     fn wall(&self, it: u32, kin: &Kinematics, radius: f64, omega: Vec3, mass: f64, dt: f64, h: &mut [f64], update: bool) -> ContactForces {
         let (normal_history, rest) = h.split_at_mut(1);
         let n = self.normal(self.laws.get_wall(it), kin, mass, &mut normal_history[0]);
-        native::finish_wall(self.sub.get_wall(it), &n, kin, radius, omega, dt, rest, update)
+        native::finish_wall(&self.sub.get_wall(it), &n, kin, radius, omega, dt, rest, update)
     }
 }
 
 /// `eepa` with exponents that differ between type pairs: the exponent type is chosen per
 /// contact from its law (correct, slower; uniform tables use [`Eepa`]).
-pub struct EepaMixed<'a> {
+pub struct EepaMixed<'a, S> {
     pub laws: &'a Table<eepa_law::Law>,
-    pub sub: &'a Table<native::SubModels>,
+    pub sub: SubTable<'a, S>,
     pub tangential_damping: bool,
     pub eepa_friction_limit: bool,
 }
 
-impl ContactKernel for EepaMixed<'_> {
+impl<S: SubKinds> ContactKernel for EepaMixed<'_, S> {
     fn pair(&self, it: u32, jt: u32, kin: &Kinematics, b: &Bodies, c: [f64; 3], dt: f64, h: &mut [f64], update: bool) -> ContactForces {
         let law = self.laws.get(it, jt);
         with_shape!(law.normal.shape, e => Eepa {
@@ -176,12 +278,31 @@ impl ContactKernel for EepaMixed<'_> {
 }
 
 /// Run `$body` with `$k` bound to the concrete kernel of `$resolved` (a [`ResolvedGran`]):
-/// the one dispatch per force evaluation.
+/// the one dispatch per force evaluation. `with_kernel!(typed law, k => ...)` also fixes the
+/// tangential and rolling sub-models at compile time for the common `tangential history`
+/// styles (the particle-pair loop, where the time goes); other styles, and walls, read them
+/// from the table.
 #[macro_export]
 macro_rules! with_kernel {
-    ($resolved:expr, $k:ident => $body:expr) => {{
+    ($resolved:expr, $k:ident => $body:expr) => {
+        $crate::with_kernel!(@subs $crate::step::force::AnySub, $resolved, $k => $body)
+    };
+    (typed $resolved:expr, $k:ident => $body:expr) => {{
+        use $crate::step::force::FixedSub;
+        use eepa_law::contact::{RollingCdt, RollingEdem, RollingEpsd2, RollingOff, TangentialHistory};
+        use eepa_law::RollingModel;
         let resolved: &$crate::scene::materials::ResolvedGran = $resolved;
-        let sub = &resolved.sub;
+        match $crate::step::force::uniform_subs(&resolved.sub) {
+            Some((eepa_law::native::Tangent::History, RollingModel::Cdt)) => $crate::with_kernel!(@subs FixedSub<TangentialHistory, RollingCdt>, resolved, $k => $body),
+            Some((eepa_law::native::Tangent::History, RollingModel::Edem)) => $crate::with_kernel!(@subs FixedSub<TangentialHistory, RollingEdem>, resolved, $k => $body),
+            Some((eepa_law::native::Tangent::History, RollingModel::Off)) => $crate::with_kernel!(@subs FixedSub<TangentialHistory, RollingOff>, resolved, $k => $body),
+            Some((eepa_law::native::Tangent::History, RollingModel::Epsd2)) => $crate::with_kernel!(@subs FixedSub<TangentialHistory, RollingEpsd2>, resolved, $k => $body),
+            _ => $crate::with_kernel!(@subs $crate::step::force::AnySub, resolved, $k => $body),
+        }
+    }};
+    (@subs $S:ty, $resolved:expr, $k:ident => $body:expr) => {{
+        let resolved: &$crate::scene::materials::ResolvedGran = $resolved;
+        let sub = $crate::step::force::SubTable::<$S>::new(&resolved.sub);
         match &resolved.normal {
             $crate::scene::materials::NormalLaws::Edinburgh { params, shape } => {
                 eepa_law::with_shape!(*shape, e => {
@@ -234,6 +355,24 @@ pub struct ParticleView<'a> {
     pub mass: &'a [f64],
 }
 
+impl<'a> ParticleView<'a> {
+    /// The view with every array cut to the same length `n`, so that one `i < n` test lets
+    /// the compiler drop the bounds checks of all of them.
+    #[inline(always)]
+    fn trimmed(self) -> (ParticleView<'a>, usize) {
+        let n = self.x.len();
+        let view = ParticleView {
+            kind: &self.kind[..n],
+            x: &self.x[..n],
+            v: &self.v[..n],
+            omega: &self.omega[..n],
+            radius: &self.radius[..n],
+            mass: &self.mass[..n],
+        };
+        (view, n)
+    }
+}
+
 /// Whether listed pair `pair` overlaps (rsq < (Ri + Rj)²), without branching.
 #[inline(always)]
 fn overlaps(p: &ParticleView, pair: [u32; 2]) -> bool {
@@ -246,23 +385,23 @@ fn overlaps(p: &ParticleView, pair: [u32; 2]) -> bool {
     rsq < radsum * radsum
 }
 
-/// The indices (offset by `base`) of the overlapping pairs of `pairs`, ascending, and every
-/// pair's `active` flag. A branch-free pass: most listed pairs are not touching, and a
-/// mispredicted branch per pair costs more than the test.
-fn touching_pairs(p: &ParticleView, pairs: &[[u32; 2]], output: &mut [PairOutput], base: usize, out: &mut Vec<u32>) {
+/// The indices of the overlapping pairs of `pairs`, ascending, and every pair's `active`
+/// flag. A branch-free pass: most listed pairs are not touching, and a mispredicted branch
+/// per pair costs more than the test.
+fn touching_pairs(p: &ParticleView, pairs: &[[u32; 2]], active: &mut [bool], out: &mut Vec<u32>) {
     out.clear();
     out.resize(pairs.len(), 0);
     let mut n = 0;
-    for (k, (pair, o)) in pairs.iter().zip(output.iter_mut()).enumerate() {
+    for (k, (pair, a)) in pairs.iter().zip(active.iter_mut()).enumerate() {
         let hit = overlaps(p, *pair);
-        o.active = hit;
-        out[n] = (base + k) as u32;
+        *a = hit;
+        out[n] = k as u32;
         n += hit as usize;
     }
     out.truncate(n);
 }
 
-/// The contact of overlapping pair `pair`.
+/// The contact of overlapping pair `pair` (both indices < the view's length).
 #[inline(always)]
 fn contact<K: ContactKernel>(kernel: &K, p: &ParticleView, pair: [u32; 2], constants: [f64; 3], history: &mut [f64], dt: f64, update: bool) -> ContactForces {
     let (i, j) = (pair[0] as usize, pair[1] as usize);
@@ -308,96 +447,150 @@ pub fn pair_constants<K: ContactKernel>(kernel: &K, p: ParticleView, contacts: &
     }));
 }
 
-/// Pass 1 of the parallel pair loop: every listed pair's contact into its [`PairOutput`].
-pub fn pair_contacts<K: ContactKernel>(kernel: &K, p: ParticleView, contacts: &mut PairContacts, dt: f64, update: bool) {
-    let stride = contacts.stride;
-    let PairContacts { pairs, constants, history, touched, output, .. } = contacts;
-    pairs
-        .par_chunks(CHUNK)
-        .zip(constants.par_chunks(CHUNK))
-        .zip(history.par_chunks_mut(CHUNK * stride))
-        .zip(touched.par_chunks_mut(CHUNK))
-        .zip(output.par_chunks_mut(CHUNK))
-        .for_each_init(Vec::new, |hits, ((((pairs, cs), hist), touched), out)| {
-            touching_pairs(&p, pairs, out, 0, hits);
-            for &k in hits.iter() {
-                let k = k as usize;
+/// One block's share of the pair arrays, and where its sums go (indexed by particle).
+struct BlockWork<'a> {
+    pairs: &'a [[u32; 2]],
+    constants: &'a [[f64; 3]],
+    history: &'a mut [f64],
+    touched: &'a mut [bool],
+    active: &'a mut [bool],
+    hits: &'a mut Vec<u32>,
+    force: &'a mut [Vec3],
+    torque: &'a mut [Vec3],
+}
+
+/// The contacts of one block, summed in ascending pair order into its accumulators.
+#[inline(always)]
+fn block_forces<K: ContactKernel>(kernel: &K, p: &ParticleView, n: usize, stride: usize, w: BlockWork, dt: f64, update: bool) {
+    let BlockWork { pairs, constants, history, touched, active, hits, force, torque } = w;
+    let (force, torque) = (&mut force[..n], &mut torque[..n]);
+    touching_pairs(p, pairs, active, hits);
+    let mut scalar_from = 0;
+    if update && kernel.batched() {
+        // Two contacts at a time; in each particle's sums, contact k0 < k1 still comes first.
+        let pairs_of_two = hits.chunks_exact(2);
+        scalar_from = hits.len() - pairs_of_two.remainder().len();
+        for two in pairs_of_two {
+            let (k0, k1) = (two[0] as usize, two[1] as usize);
+            let ([i0, j0], [i1, j1]) = (pairs[k0].map(|q| q as usize), pairs[k1].map(|q| q as usize));
+            assert!(i0 < n && j0 < n && i1 < n && j1 < n);
+            let input = batch::Input::gather(
+                [(p.x[i0], p.x[j0]), (p.x[i1], p.x[j1])],
+                [(p.radius[i0], p.radius[j0]), (p.radius[i1], p.radius[j1])],
+                [(p.v[i0], p.v[j0]), (p.v[i1], p.v[j1])],
+                [(p.omega[i0], p.omega[j0]), (p.omega[i1], p.omega[j1])],
+                [constants[k0], constants[k1]],
+                [&history[k0 * stride..k0 * stride + 4], &history[k1 * stride..k1 * stride + 4]],
+            );
+            let outcome = match kernel.batch_params([p.kind[i0], p.kind[i1]], [p.kind[j0], p.kind[j1]]) {
+                Some((params, cdt)) if input.valid() => Some(batch::edinburgh_history(&params, &input, dt, cdt)),
+                _ => None,
+            };
+            for (lane, k) in [k0, k1].into_iter().enumerate() {
+                let pair = pairs[k];
+                let (i, j) = (pair[0] as usize, pair[1] as usize);
                 touched[k] = true;
-                let f = contact(kernel, &p, pairs[k], cs[k], &mut hist[k * stride..(k + 1) * stride], dt, update);
-                let o = &mut out[k];
-                o.force = f.force_i;
-                o.torque_i = f.torque_i;
-                o.torque_j = f.torque_j;
-            }
-        });
-}
-
-/// Pass 2: each particle's force and torque = the sum of its active pairs, in ascending pair
-/// order, added to what `f` and `torque` hold.
-pub fn reduce_pairs(contacts: &PairContacts, f: &mut [Vec3], torque: &mut [Vec3]) {
-    let sum = |p: usize, fp: &mut Vec3, tp: &mut Vec3| {
-        let start = contacts.incidence_start[p] as usize;
-        let end = contacts.incidence_start[p + 1] as usize;
-        for &entry in &contacts.incidence[start..end] {
-            let k = (entry >> 1) as usize;
-            let o = &contacts.output[k];
-            if !o.active {
-                continue;
-            }
-            if entry & 1 == 0 {
-                for d in 0..3 {
-                    fp[d] += o.force[d];
-                    tp[d] += o.torque_i[d];
-                }
-            } else {
-                for d in 0..3 {
-                    fp[d] += -o.force[d];
-                    tp[d] += o.torque_j[d];
-                }
+                let fc = match &outcome {
+                    Some(o) => {
+                        let h = &mut history[k * stride..k * stride + 4];
+                        h[0] = o.max_overlap[lane];
+                        h[1..4].copy_from_slice(&o.shear[lane]);
+                        PairOutput { force: o.force_i[lane], torque_i: o.torque_i[lane], torque_j: o.torque_j[lane] }
+                    }
+                    None => {
+                        let fc = contact(kernel, p, pair, constants[k], &mut history[k * stride..(k + 1) * stride], dt, update);
+                        PairOutput { force: fc.force_i, torque_i: fc.torque_i, torque_j: fc.torque_j }
+                    }
+                };
+                add_pair(force, torque, i, j, &fc);
             }
         }
-    };
-    let n = f.len().min(contacts.incidence_start.len().saturating_sub(1));
-    f[..n].par_iter_mut().zip(torque[..n].par_iter_mut()).enumerate().for_each(|(p, (fp, tp))| sum(p, fp, tp));
-}
-
-/// Both loops on one thread, fused: overlapping pairs in ascending order add straight into
-/// `f` and `torque`. Each particle receives its pairs' contributions in ascending pair order,
-/// exactly as [`reduce_pairs`] sums them, so both paths give bit-identical forces.
-pub fn pair_forces_serial<K: ContactKernel>(kernel: &K, p: ParticleView, contacts: &mut PairContacts, f: &mut [Vec3], torque: &mut [Vec3], dt: f64, update: bool) {
-    let stride = contacts.stride;
-    let PairContacts { pairs, constants, history, touched, output, hits, .. } = contacts;
-    touching_pairs(&p, pairs, output, 0, hits);
-    for &k in hits.iter() {
+    }
+    for &k in hits[scalar_from..].iter() {
         let k = k as usize;
-        touched[k] = true;
         let pair = pairs[k];
-        let fc = contact(kernel, &p, pair, constants[k], &mut history[k * stride..(k + 1) * stride], dt, update);
-        // Kept for diagnostics (the finiteness check, contact counts).
-        let o = &mut output[k];
-        o.force = fc.force_i;
-        o.torque_i = fc.torque_i;
-        o.torque_j = fc.torque_j;
         let (i, j) = (pair[0] as usize, pair[1] as usize);
-        for d in 0..3 {
-            f[i][d] += fc.force_i[d];
-            torque[i][d] += fc.torque_i[d];
-        }
-        for d in 0..3 {
-            f[j][d] += -fc.force_i[d];
-            torque[j][d] += fc.torque_j[d];
-        }
+        // One test for every array of the view (the pair list only holds valid indices).
+        assert!(i < n && j < n);
+        touched[k] = true;
+        let fc = contact(kernel, p, pair, constants[k], &mut history[k * stride..(k + 1) * stride], dt, update);
+        add_pair(force, torque, i, j, &PairOutput { force: fc.force_i, torque_i: fc.torque_i, torque_j: fc.torque_j });
     }
 }
 
-/// The pair style's forces, added to `f` and `torque`: serial below [`PARALLEL_MIN`] pairs
-/// or on one thread, two parallel passes otherwise (same result).
+/// A contact's force and torques added to particles i and j.
+#[inline(always)]
+fn add_pair(force: &mut [Vec3], torque: &mut [Vec3], i: usize, j: usize, o: &PairOutput) {
+    let (fi, ti) = (&mut force[i], &mut torque[i]);
+    for d in 0..3 {
+        fi[d] += o.force[d];
+        ti[d] += o.torque_i[d];
+    }
+    let (fj, tj) = (&mut force[j], &mut torque[j]);
+    for d in 0..3 {
+        fj[d] += -o.force[d];
+        tj[d] += o.torque_j[d];
+    }
+}
+
+/// The pair style's forces, added to `f` and `torque` (which hold zeros: pair forces come
+/// first in a step).
+///
+/// The summation order is fixed by the pair list alone, never by the thread count, so every
+/// thread count gives the same bits: the list is cut into blocks of about [`BLOCK_PAIRS`]
+/// pairs ([`PairContacts::blocks`]); block 0 sums into `f` and `torque` directly, every other
+/// block into its own buffer (zeroed over the particles it touches), in ascending pair order;
+/// the buffers are then added to `f` and `torque` in block order. Blocks run in parallel when
+/// rayon has more than one thread; a deck of fewer than [`BLOCK_PAIRS`] pairs has one block
+/// and LIGGGHTS' own order (each particle's pairs in list order).
 pub fn pair_forces<K: ContactKernel>(kernel: &K, p: ParticleView, contacts: &mut PairContacts, f: &mut [Vec3], torque: &mut [Vec3], dt: f64, update: bool) {
-    if contacts.pairs.len() < PARALLEL_MIN || rayon::current_num_threads() == 1 {
-        pair_forces_serial(kernel, p, contacts, f, torque, dt, update);
+    let (p, n) = p.trimmed();
+    let stride = contacts.stride;
+    let PairContacts { pairs, constants, history, touched, active, blocks, .. } = contacts;
+    let f = &mut f[..n];
+    let torque = &mut torque[..n];
+    // Cut every per-pair array at the block boundaries.
+    let mut work = Vec::with_capacity(blocks.len());
+    {
+        let (mut pairs, mut constants) = (&pairs[..], &constants[..]);
+        let (mut history, mut touched, mut active) = (&mut history[..], &mut touched[..], &mut active[..]);
+        let mut direct = Some((&mut *f, &mut *torque));
+        for block in blocks.iter_mut() {
+            let len = block.pairs.len();
+            let (bp, rp) = pairs.split_at(len);
+            let (bc, rc) = constants.split_at(len);
+            let (bh, rh) = std::mem::take(&mut history).split_at_mut(len * stride);
+            let (bt, rt) = std::mem::take(&mut touched).split_at_mut(len);
+            let (ba, ra) = std::mem::take(&mut active).split_at_mut(len);
+            (pairs, constants, history, touched, active) = (rp, rc, rh, rt, ra);
+            let (force, torque) = match direct.take() {
+                Some((f, t)) => (f, t),
+                None => {
+                    block.force.resize(n, [0.0; 3]);
+                    block.torque.resize(n, [0.0; 3]);
+                    block.force[block.touches.clone()].iter_mut().for_each(|v| *v = [0.0; 3]);
+                    block.torque[block.touches.clone()].iter_mut().for_each(|v| *v = [0.0; 3]);
+                    (&mut block.force[..], &mut block.torque[..])
+                }
+            };
+            work.push(BlockWork { pairs: bp, constants: bc, history: bh, touched: bt, active: ba, hits: &mut block.hits, force, torque });
+        }
+    }
+    if work.len() > 1 && rayon::current_num_threads() > 1 {
+        work.into_par_iter().for_each(|w| block_forces(kernel, &p, n, stride, w, dt, update));
     } else {
-        pair_contacts(kernel, p, contacts, dt, update);
-        reduce_pairs(contacts, f, torque);
+        for w in work {
+            block_forces(kernel, &p, n, stride, w, dt, update);
+        }
+    }
+    for block in blocks.iter().skip(1) {
+        let range = block.touches.clone();
+        for ((fq, tq), (bf, bt)) in f[range.clone()].iter_mut().zip(&mut torque[range.clone()]).zip(block.force[range.clone()].iter().zip(&block.torque[range])) {
+            for d in 0..3 {
+                fq[d] += bf[d];
+                tq[d] += bt[d];
+            }
+        }
     }
 }
 

@@ -7,6 +7,7 @@
 //! (gravity, walls, in deck order) → `final_integrate` → `end_of_step` → finiteness check →
 //! output.
 
+pub mod batch;
 pub mod contacts;
 pub mod force;
 pub mod integrate;
@@ -296,7 +297,7 @@ fn compute_forces(engine: &mut Engine, update: bool) {
         let crate::scene::particles::Particles { kind, x, v, omega, radius, mass, f, torque, .. } = &mut engine.scene.particles;
         let view = ParticleView { kind, x, v, omega, radius, mass };
         let contacts = &mut engine.state.contacts;
-        crate::with_kernel!(law, k => {
+        crate::with_kernel!(typed law, k => {
             if contacts.constants.len() != contacts.pairs.len() {
                 force::pair_constants(&k, view, contacts);
             }
@@ -358,9 +359,22 @@ fn write_dumps(engine: &mut Engine, setup: bool) -> Result<(), String> {
 /// The first non-finite position or force, as an error naming step, particles and quantity.
 fn check_finite(engine: &Engine) -> Result<(), String> {
     let p = &engine.scene.particles;
-    // A NaN or an infinity anywhere makes the sum non-finite: one cheap pass in the common case.
-    let sum = |a: &[[f64; 3]]| a.iter().fold(0.0, |s, v| s + (v[0] * 0.0 + v[1] * 0.0 + v[2] * 0.0));
-    if (sum(&p.x) + sum(&p.f) + sum(&p.v) + sum(&p.torque)) == 0.0 {
+    // One cheap pass in the common case: x · 0 is 0 for a finite x and NaN otherwise, so the
+    // sum below is non-zero (NaN) if anything is not finite. Four independent partial sums
+    // let the compiler use vector instructions (one running sum could not be reordered).
+    let finite = |a: &[[f64; 3]]| {
+        let flat = a.as_flattened();
+        let mut acc = [0.0f64; 4];
+        let chunks = flat.chunks_exact(4);
+        let rest = chunks.remainder();
+        for c in chunks {
+            for k in 0..4 {
+                acc[k] += c[k] * 0.0;
+            }
+        }
+        (acc[0] + acc[1] + acc[2] + acc[3] + rest.iter().map(|x| x * 0.0).sum::<f64>()) == 0.0
+    };
+    if finite(&p.x) && finite(&p.f) && finite(&p.v) && finite(&p.torque) {
         return Ok(());
     }
     let bad = |v: &[f64; 3]| !(v[0].is_finite() && v[1].is_finite() && v[2].is_finite());
@@ -371,11 +385,12 @@ fn check_finite(engine: &Engine) -> Result<(), String> {
             let mut partners = Vec::new();
             let c = &engine.state.contacts;
             if i + 1 < c.incidence_start.len() {
+                // A non-finite contact force reaches both of its spheres: the partners are the
+                // spheres i touches whose force or torque is not finite either.
                 for &e in &c.incidence[c.incidence_start[i] as usize..c.incidence_start[i + 1] as usize] {
                     let k = (e >> 1) as usize;
-                    let o = &c.output[k];
-                    if o.active && (bad(&o.force) || bad(&o.torque_i) || bad(&o.torque_j)) {
-                        let other = c.pairs[k][1 - (e & 1) as usize] as usize;
+                    let other = c.pairs[k][1 - (e & 1) as usize] as usize;
+                    if c.active[k] && (bad(&p.f[other]) || bad(&p.torque[other])) {
                         partners.push(p.id[other].to_string());
                     }
                 }
