@@ -17,6 +17,7 @@
 //! bodies approach.
 
 pub mod contact;
+pub mod energy;
 pub mod hertz;
 pub mod native;
 pub mod normal;
