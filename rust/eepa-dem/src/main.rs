@@ -1,5 +1,6 @@
-//! `eepa-dem -in DECK [-var NAME VALUE ...] [-log FILE|none] [-screen FILE|none] [-echo STYLE]`:
-//! run a LIGGGHTS deck with the mini-solver. Exit status 0 on success, 1 on a deck error (one
+//! `eepa-dem -in DECK [-var NAME VALUE ...] [-log FILE|none] [-screen FILE|none] [-echo STYLE]
+//! [-energy FILE]`: run a LIGGGHTS deck with the mini-solver (`-energy`: the energy ledger,
+//! `step::energy`). Exit status 0 on success, 1 on a deck error (one
 //! line on stderr naming file, line, command and reason), 2 on a bad command line, 128 + N
 //! when signal N (SIGINT, SIGTERM) stopped it at the end of a step.
 
@@ -11,8 +12,31 @@ use eepa_deck::{CommandLine, Interpreter, OutputTarget};
 use eepa_dem::output::Output;
 use eepa_dem::Engine;
 
+/// Take eepa-dem's own `-energy FILE` out of the arguments (the rest are LIGGGHTS').
+fn energy_option(args: Vec<String>) -> Result<(Vec<String>, Option<String>), String> {
+    let mut rest = Vec::with_capacity(args.len());
+    let mut energy = None;
+    let mut words = args.into_iter();
+    while let Some(word) = words.next() {
+        if word == "-energy" {
+            let path = words.next().ok_or("ERROR: command line: '-energy' needs a file name")?;
+            energy = Some(path);
+        } else {
+            rest.push(word);
+        }
+    }
+    Ok((rest, energy))
+}
+
 fn main() -> ExitCode {
-    let cli = match CommandLine::parse(std::env::args().skip(1)) {
+    let (args, energy) = match energy_option(std::env::args().skip(1).collect()) {
+        Ok(parsed) => parsed,
+        Err(e) => {
+            eprintln!("{e}");
+            return ExitCode::from(2);
+        }
+    };
+    let cli = match CommandLine::parse(args) {
         Ok(cli) => cli,
         Err(e) => {
             eprintln!("{e}");
@@ -20,7 +44,8 @@ fn main() -> ExitCode {
         }
     };
     if cli.help {
-        println!("usage: eepa-dem -in DECK [-var NAME VALUE ...] [-log FILE|none] [-screen FILE|none] [-echo none|screen|log|both]");
+        println!("usage: eepa-dem -in DECK [-var NAME VALUE ...] [-log FILE|none] [-screen FILE|none] [-echo none|screen|log|both] [-energy FILE]");
+        println!("  -energy FILE  energy bookkeeping: a CSV row every thermo step (kinetic, stored, dissipated, work in, residual)");
         return ExitCode::SUCCESS;
     }
     let mut out = Output::default();
@@ -51,6 +76,15 @@ fn main() -> ExitCode {
     }
     eepa_dem::signal::install();
     let mut engine = Engine::new(out);
+    if let Some(path) = energy {
+        match eepa_dem::step::energy::Ledger::create(&path) {
+            Ok(ledger) => engine.scene.energy = Some(Box::new(ledger)),
+            Err(e) => {
+                eprintln!("ERROR: command line: {e}");
+                return ExitCode::from(2);
+            }
+        }
+    }
     let mut interpreter = Interpreter::new();
     if let Err(e) = cli.configure(&mut interpreter) {
         eprintln!("{e}");

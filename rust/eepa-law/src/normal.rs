@@ -53,6 +53,8 @@ pub trait Exponents: Copy {
     /// Secant stiffness of the virgin branch, k1 δ^(n−1), N/m: what LIGGGHTS' rolling and
     /// tangential models call `kn` (k1 itself for n = 1).
     fn secant_stiffness(self, k1: f64, overlap: f64, pow_n: f64) -> f64;
+    /// (n, χ) as numbers, for what is not on the hot path (energy bookkeeping).
+    fn values(self) -> (f64, f64);
 }
 
 /// n = χ = 1 (the paper's Eq. 2): no `pow`.
@@ -108,6 +110,9 @@ impl Exponents for Linear {
     fn secant_stiffness(self, k1: f64, _: f64, _: f64) -> f64 {
         k1
     }
+    fn values(self) -> (f64, f64) {
+        (1.0, 1.0)
+    }
 }
 
 impl Exponents for Power {
@@ -131,6 +136,9 @@ impl Exponents for Power {
     fn secant_stiffness(self, k1: f64, overlap: f64, pow_n: f64) -> f64 {
         k1 * (pow_n / overlap)
     }
+    fn values(self) -> (f64, f64) {
+        (self.n, self.n)
+    }
 }
 
 impl Exponents for PowerChi {
@@ -153,6 +161,9 @@ impl Exponents for PowerChi {
     #[inline(always)]
     fn secant_stiffness(self, k1: f64, overlap: f64, pow_n: f64) -> f64 {
         k1 * (pow_n / overlap)
+    }
+    fn values(self) -> (f64, f64) {
+        (self.n, self.chi)
     }
 }
 

@@ -15,6 +15,7 @@ use super::materials::{GranSpec, MaterialContext, ResolvedGran};
 use super::mesh::TriContact;
 use super::walls::Primitive;
 use super::Scene;
+use crate::step::energy::{Layout, WallLedger, WallTally};
 use crate::step::force::{ContactKernel, ParticleView};
 use crate::with_kernel;
 
@@ -489,17 +490,31 @@ impl Fix for WallGran {
         match target {
             WallTarget::Primitive { shape, candidates, history } => {
                 let law = &laws[0];
-                let p = &mut ctx.scene.particles;
+                let Scene { particles: p, energy, .. } = &mut *ctx.scene;
                 history.resize(p.len() * stride, 0.0);
-                with_kernel!(law, k => primitive_wall(&k, *shape, candidates, history, stride, p, ctx.dt, ctx.update));
+                // The energy ledger's tally, chosen once per call: `()` when it is off.
+                match energy.as_deref_mut() {
+                    Some(ledger) => {
+                        let mut tally = WallLedger { ledger, layout: Layout::of(law) };
+                        with_kernel!(law, k => primitive_wall(&k, *shape, candidates, history, stride, p, ctx.dt, ctx.update, &mut tally))
+                    }
+                    None => with_kernel!(law, k => primitive_wall(&k, *shape, candidates, history, stride, p, ctx.dt, ctx.update, &mut ())),
+                }
             }
             WallTarget::Mesh { mesh_ids, contacts, candidates } => {
                 for (m, mid) in mesh_ids.iter().enumerate() {
                     let Some(mk) = ctx.scene.mesh_index(mid) else { continue };
                     let law = &laws[m];
-                    let scene = &mut *ctx.scene;
-                    contacts[m].resize(scene.particles.len(), Vec::new());
-                    with_kernel!(law, k => mesh_wall(&k, &mut scene.meshes[mk], &candidates[m], &mut contacts[m], stride, &mut scene.particles, groupbit, ctx.dt, ctx.update));
+                    let Scene { particles, meshes, energy, .. } = &mut *ctx.scene;
+                    contacts[m].resize(particles.len(), Vec::new());
+                    let mesh = &mut meshes[mk];
+                    match energy.as_deref_mut() {
+                        Some(ledger) => {
+                            let mut tally = WallLedger { ledger, layout: Layout::of(law) };
+                            with_kernel!(law, k => mesh_wall(&k, mesh, &candidates[m], &mut contacts[m], stride, particles, groupbit, ctx.dt, ctx.update, &mut tally))
+                        }
+                        None => with_kernel!(law, k => mesh_wall(&k, mesh, &candidates[m], &mut contacts[m], stride, particles, groupbit, ctx.dt, ctx.update, &mut ())),
+                    }
                 }
             }
         }
@@ -610,7 +625,7 @@ impl Fix for WallGran {
 /// order, each touching candidate adds its force to the particle's; a candidate that does not
 /// touch loses its history.
 #[allow(clippy::too_many_arguments)]
-fn primitive_wall<K: ContactKernel>(
+fn primitive_wall<K: ContactKernel, T: WallTally<K>>(
     kernel: &K,
     shape: Primitive,
     candidates: &[u32],
@@ -619,6 +634,7 @@ fn primitive_wall<K: ContactKernel>(
     p: &mut super::particles::Particles,
     dt: f64,
     update: bool,
+    tally: &mut T,
 ) {
     for &i in candidates {
         let i = i as usize;
@@ -630,7 +646,9 @@ fn primitive_wall<K: ContactKernel>(
         }
         let to_centre = [-delta[0], -delta[1], -delta[2]];
         let kin = eepa_law::native::wall_kinematics(to_centre, -gap, p.radius[i], p.v[i], [0.0; 3], p.omega[i]);
+        let before = h.first().copied().unwrap_or(0.0);
         let c = kernel.wall(p.kind[i], &kin, p.radius[i], p.omega[i], p.mass[i], dt, h, update);
+        tally.contact(kernel, i, p.kind[i], &kin, &c, before, h, p.radius[i], [0.0; 3], update);
         for d in 0..3 {
             p.f[i][d] += c.force_i[d];
             p.torque[i][d] += c.torque_i[d];
@@ -644,7 +662,7 @@ fn primitive_wall<K: ContactKernel>(
 /// inherits the history of a coplanar neighbour's earlier contact (a sphere rolling across a
 /// flat mesh keeps its shear spring).
 #[allow(clippy::too_many_arguments)]
-fn mesh_wall<K: ContactKernel>(
+fn mesh_wall<K: ContactKernel, T: WallTally<K>>(
     kernel: &K,
     mesh: &mut super::mesh::Mesh,
     candidates: &[(u32, u32)],
@@ -654,6 +672,7 @@ fn mesh_wall<K: ContactKernel>(
     groupbit: u32,
     dt: f64,
     update: bool,
+    tally: &mut T,
 ) {
     let _ = groupbit;
     for slots in contacts.iter_mut() {
@@ -709,7 +728,9 @@ fn mesh_wall<K: ContactKernel>(
         let to_centre = [-tc.delta[0], -tc.delta[1], -tc.delta[2]];
         let kin = eepa_law::native::wall_kinematics(to_centre, -tc.gap, p.radius[i], p.v[i], v_wall, p.omega[i]);
         let h = &mut contacts[i][slot].history[..stride];
+        let before = h.first().copied().unwrap_or(0.0);
         let c = kernel.wall(p.kind[i], &kin, p.radius[i], p.omega[i], p.mass[i], dt, h, update);
+        tally.contact(kernel, i, p.kind[i], &kin, &c, before, h, p.radius[i], v_wall, update);
         let f_old = p.f[i];
         for d in 0..3 {
             p.f[i][d] += c.force_i[d];

@@ -150,6 +150,8 @@ pub struct Scene {
     pub meshes: Vec<Mesh>,
     /// `hard_particles yes`.
     pub hard_particles: bool,
+    /// The energy ledger (`eepa-dem -energy FILE`), fed by the pair and wall loops.
+    pub energy: Option<Box<crate::step::energy::Ledger>>,
 }
 
 impl Scene {

@@ -8,6 +8,7 @@
 //! output.
 
 pub mod contacts;
+pub mod energy;
 pub mod force;
 pub mod integrate;
 pub mod neighbour;
@@ -292,15 +293,21 @@ fn compute_forces(engine: &mut Engine, update: bool) {
         p.torque.iter_mut().for_each(|t| *t = [0.0; 3]);
     }
     each_fix(engine, update, |f, ctx| f.pre_force(ctx));
+    energy::begin_forces(engine);
     if let Some(law) = engine.state.law.as_ref() {
         let crate::scene::particles::Particles { kind, x, v, omega, radius, mass, f, torque, .. } = &mut engine.scene.particles;
         let view = ParticleView { kind, x, v, omega, radius, mass };
         let contacts = &mut engine.state.contacts;
+        let ledger = engine.scene.energy.as_deref_mut();
         crate::with_kernel!(law, k => {
             if contacts.constants.len() != contacts.pairs.len() {
                 force::pair_constants(&k, view, contacts);
             }
-            force::pair_forces(&k, view, contacts, f, torque, engine.settings.dt, update)
+            match ledger {
+                // Energy bookkeeping: its own serial copy of the pair loop (same forces).
+                Some(ledger) => energy::pair_forces(&k, energy::Layout::of(law), view, contacts, f, torque, engine.settings.dt, update, ledger),
+                None => force::pair_forces(&k, view, contacts, f, torque, engine.settings.dt, update),
+            }
         });
     }
     each_fix(engine, update, |f, ctx| f.post_force(ctx));
@@ -322,6 +329,7 @@ fn setup(engine: &mut Engine, vars: Option<VariableReader>) -> Result<(), String
     engine.state.sort_bins = None;
     rebuild(engine, Sort::Setup)?;
     compute_forces(engine, false);
+    energy::setup(engine);
     engine.has_run = true;
     engine.fixes_changed = false;
     check_finite(engine)?;
@@ -414,6 +422,7 @@ pub fn run(engine: &mut Engine, opts: RunOptions, vars: Option<VariableReader>) 
     engine.out.line(&engine.thermo.header());
     let line = thermo_line(engine, vars)?;
     engine.out.line(&line);
+    energy::write_row(engine)?;
     write_dumps(engine, true)?;
 
     let started = Instant::now();
@@ -423,6 +432,7 @@ pub fn run(engine: &mut Engine, opts: RunOptions, vars: Option<VariableReader>) 
             if engine.thermo.every > 0 && engine.step % engine.thermo.every == 0 || engine.step == last {
                 let line = thermo_line(engine, vars)?;
                 engine.out.line(&line);
+                energy::write_row(engine)?;
             }
             write_dumps(engine, false)?;
             let (step, time, n) = (engine.step, engine.time(), engine.scene.particles.len());
@@ -487,10 +497,13 @@ pub fn one_step(engine: &mut Engine, vars: Option<VariableReader>) -> Result<(),
         rebuild_now = !s.neigh_check || engine.state.trigger.moved_too_far(&engine.scene.particles.x);
     }
     if rebuild_now {
+        let kinetic = energy::before_rebuild(engine);
         rebuild(engine, Sort::Step)?;
+        energy::after_rebuild(engine, kinetic);
     }
     compute_forces(engine, true);
     each_fix(engine, true, |f, ctx| f.final_integrate(ctx));
+    energy::end_of_step(engine);
     end_of_step(engine, vars, false)?;
     check_finite(engine)
 }

@@ -1,0 +1,273 @@
+//! The energy ledger (`eepa-dem -energy FILE`): kinetic + stored + dissipated energy against
+//! the work of gravity and walls, on cases with known answers. Each test asserts the balance
+//! residual, and the ones with a closed form assert the dissipated energy itself.
+
+mod common;
+
+use std::collections::HashMap;
+use std::path::Path;
+
+use common::*;
+
+/// The ledger's rows, by column name.
+fn read_ledger(path: &Path) -> Vec<HashMap<String, f64>> {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("read {}: {e}", path.display()));
+    let mut lines = text.lines();
+    let header: Vec<String> = lines.next().expect("a header").split(',').map(String::from).collect();
+    lines
+        .map(|l| header.iter().cloned().zip(l.split(',').map(|v| v.parse::<f64>().expect("a number"))).collect())
+        .collect()
+}
+
+/// Run eepa-dem on `deck` in `dir` with `-energy energy.csv`; the ledger's rows.
+fn run_ledger(dir: &Path, deck: &str) -> Vec<HashMap<String, f64>> {
+    std::fs::write(dir.join("in.energy"), deck).unwrap();
+    let out = assert_cmd::Command::cargo_bin("eepa-dem")
+        .unwrap()
+        .args(["-in", "in.energy", "-log", "log.energy", "-screen", "none", "-energy", "energy.csv"])
+        .current_dir(dir)
+        .output()
+        .expect("run eepa-dem");
+    assert!(out.status.success(), "eepa-dem failed: {}", String::from_utf8_lossy(&out.stderr));
+    read_ledger(&dir.join("energy.csv"))
+}
+
+fn max_abs(rows: &[HashMap<String, f64>], column: &str) -> f64 {
+    rows.iter().map(|r| r[column].abs()).fold(0.0, f64::max)
+}
+
+fn sphere_mass(radius: f64, density: f64) -> f64 {
+    4.0 / 3.0 * std::f64::consts::PI * radius.powi(3) * density
+}
+
+/// Two spheres of 1 mm, 2500 kg/m³, head-on at 0.1 m/s relative, model eepa (n = 1).
+fn head_on(dt: f64, restitution: f64, k2: f64, kadh: f64, steps: u32) -> String {
+    format!(
+        "{head}timestep {dt}\n\
+         fix m3 all property/global coefficientRestitution peratomtypepair 1 {restitution}\n\
+         fix m4 all property/global coefficientFriction peratomtypepair 1 0.5\n\
+         fix m6 all property/global eepaLoadingStiffness peratomtypepair 1 1e3\n\
+         fix m7 all property/global eepaUnloadingStiffness peratomtypepair 1 {k2}\n\
+         fix m8 all property/global eepaAdhesionStiffness peratomtypepair 1 {kadh}\n\
+         fix m9 all property/global eepaOverlapExponent peratomtypepair 1 1\n\
+         fix m11 all property/global eepaAdhesionExponent peratomtypepair 1 1\n\
+         fix m12 all property/global eepaPullOffForce peratomtypepair 1 0\n\
+         fix m10 all property/global eepaTangentialStiffnessRatio peratomtypepair 1 0.2857142857142857\n\
+         pair_style gran model eepa tangential history\npair_coeff * *\n\
+         create_atoms 1 single 0 0 0 units box\ncreate_atoms 1 single 0.001001 0 0 units box\n\
+         set atom 1 diameter 0.001 density 2500 vx 0.05\nset atom 2 diameter 0.001 density 2500 vx -0.05\n\
+         fix integr all nve/sphere\nthermo 1\nrun {steps}\n",
+        head = deck_head(1, -0.01, 0.01),
+    )
+}
+
+#[test]
+fn elastic_collision_conserves_energy_to_second_order_in_dt() {
+    let dir = tempfile::tempdir().unwrap();
+    // k1 = k2, e = 1: no dissipation at all; contact time π sqrt(m*/k) ≈ 80 µs.
+    let coarse = run_ledger(dir.path(), &head_on(1e-6, 1.0, 1e3, 0.0, 200));
+    let fine = run_ledger(dir.path(), &head_on(0.5e-6, 1.0, 1e3, 0.0, 400));
+    let ke0 = coarse[0]["ke_translational"];
+    let expected_ke0 = 0.5 * sphere_mass(5e-4, 2500.0) * 2.0 * 0.05f64.powi(2);
+    assert!((ke0 - expected_ke0).abs() < 1e-12 * expected_ke0);
+    for rows in [&coarse, &fine] {
+        for column in ["d_damping", "d_plastic", "d_friction", "d_rolling", "w_gravity", "w_walls", "w_other"] {
+            assert!(max_abs(rows, column) <= 1e-12 * ke0, "{column} = {}", max_abs(rows, column));
+        }
+        // Apart again: everything is kinetic.
+        let last = rows.last().unwrap();
+        assert_eq!(last["stored_normal"], 0.0);
+        assert!(rows.iter().any(|r| r["stored_normal"] > 0.9 * ke0), "the collision stores the energy");
+    }
+    let (rc, rf) = (max_abs(&coarse, "residual"), max_abs(&fine, "residual"));
+    println!("elastic collision: max |residual| / KE = {:e} (dt 1e-6), {:e} (dt 5e-7)", rc / ke0, rf / ke0);
+    assert!(rc < 2e-3 * ke0, "residual {rc:e} J against KE {ke0:e} J");
+    // O(dt²): halving the step quarters the residual.
+    assert!(rc / rf > 3.0 && rc / rf < 5.0, "residual ratio {} for dt halved", rc / rf);
+    // The residual is the integrator's real energy error: the final KE differs from the
+    // initial by exactly the final residual.
+    let last = coarse.last().unwrap();
+    assert!((last["ke_translational"] - ke0 - last["residual"]).abs() < 1e-9 * ke0);
+}
+
+#[test]
+fn plastic_collision_dissipates_one_minus_e_squared() {
+    let dir = tempfile::tempdir().unwrap();
+    // k2 = 25 k1, no damping, no adhesion: e = sqrt(k1/k2) = 0.2.
+    let (k1, k2) = (1e3, 2.5e4);
+    let rows = run_ledger(dir.path(), &head_on(2e-7, 1.0, k2, 0.0, 750));
+    let m_eff = 0.5 * sphere_mass(5e-4, 2500.0);
+    let expected = 0.5 * m_eff * 0.1f64.powi(2) * (1.0 - k1 / k2);
+    let last = rows.last().unwrap();
+    let ke0 = rows[0]["ke_translational"];
+    println!(
+        "plastic collision: dissipated {:e} J, expected {expected:e} J; KE ratio {}; max |residual| / KE0 {:e}",
+        last["d_plastic"],
+        last["ke_translational"] / ke0,
+        max_abs(&rows, "residual") / ke0
+    );
+    assert!((last["d_plastic"] / expected - 1.0).abs() < 1e-4, "plastic {:e} vs {expected:e}", last["d_plastic"]);
+    assert!((last["ke_translational"] / ke0 - k1 / k2).abs() < 1e-3, "restitution² {}", last["ke_translational"] / ke0);
+    assert!(max_abs(&rows, "residual") < 1e-4 * ke0);
+    assert!(max_abs(&rows, "d_damping") == 0.0 && last["stored_normal"] == 0.0);
+}
+
+const HERTZ_WALL: &str = "\
+fix m1 all property/global youngsModulus peratomtype 5e7 5e7
+fix m2 all property/global poissonsRatio peratomtype 0.3 0.3
+fix m3 all property/global coefficientRestitution peratomtypepair 2 0.5 0.5 0.5 0.5
+fix m4 all property/global coefficientFriction peratomtypepair 2 0.3 0.3 0.3 0.3
+fix m5 all property/global coefficientRollingFriction peratomtypepair 2 0.1 0.1 0.1 0.1
+pair_style gran model hertz tangential history
+pair_coeff * *
+";
+
+#[test]
+fn damped_sphere_dropped_on_a_hertz_wall_dissipates_its_potential_energy() {
+    let dir = tempfile::tempdir().unwrap();
+    let deck = format!(
+        "{head}{HERTZ_WALL}fix wall all wall/gran model hertz tangential history rolling_friction cdt primitive type 2 zplane 0.0\n\
+         create_atoms 1 single 0 0 0.001 units box\nset atom 1 diameter 0.001 density 2500 vx 0.02 omegay 40\n\
+         fix grav all gravity 9.81 vector 0 0 -1\nfix integr all nve/sphere\n\
+         dump d all custom 40000 dump.z id z\ndump_modify d format \"%d %.17g\"\n\
+         thermo 100\nrun 40000\n",
+        head = deck_head(2, -0.01, 0.01),
+    );
+    let rows = run_ledger(dir.path(), &deck);
+    let mass = sphere_mass(5e-4, 2500.0);
+    let z_end = read_dump(&dir.path().join("dump.z"))[&(40000, 1)][0];
+    let last = rows.last().unwrap();
+    // Gravity's work is m g times the drop (0.5 mm less the final overlap).
+    let drop = mass * 9.81 * (0.001 - z_end);
+    assert!((last["w_gravity"] / drop - 1.0).abs() < 1e-6, "gravity work {:e} vs m g Δz {drop:e}", last["w_gravity"]);
+    let ke = last["ke_translational"] + last["ke_rotational"];
+    let dissipated = last["d_damping"] + last["d_friction"] + last["d_rolling"];
+    println!(
+        "hertz drop: W_g {:e} J, dissipated {:e} (damping {:e}, friction {:e}, rolling {:e}), left {:e}, max |residual| {:e}",
+        last["w_gravity"], dissipated, last["d_damping"], last["d_friction"], last["d_rolling"], ke + last["stored_normal"], max_abs(&rows, "residual")
+    );
+    // Settled: the potential energy went into dissipation, every channel dissipates.
+    let input = last["w_gravity"] + rows[0]["ke_translational"] + rows[0]["ke_rotational"];
+    assert!(ke < 1e-3 * input, "still moving: KE {ke:e}");
+    assert!(last["d_damping"] > 0.3 * input && last["d_rolling"] > 0.0 && last["d_friction"] > 0.0);
+    assert!(max_abs(&rows, "residual") < 1e-3 * input, "residual {:e} of {input:e}", max_abs(&rows, "residual"));
+    assert_eq!(last["d_plastic"], 0.0);
+}
+
+#[test]
+fn sphere_sliding_on_a_wall_loses_two_sevenths_of_its_energy_to_friction() {
+    // A sphere launched sliding (v0, no spin) on a plane: Coulomb friction brakes it until it
+    // rolls at 5/7 v0, which takes away ½ m v0² (1 − 5/7) = m v0² / 7 whatever μ is.
+    let dir = tempfile::tempdir().unwrap();
+    let (radius, v0) = (5e-4f64, 0.1);
+    let mass = sphere_mass(radius, 2500.0);
+    // Start at the static overlap of Hertz under gravity, so the sphere barely bounces.
+    let y_eff = 1.0 / (2.0 * (1.0 - 0.09) / 5e7);
+    let overlap = (mass * 9.81 / (4.0 / 3.0 * y_eff * radius.sqrt())).powf(2.0 / 3.0);
+    let deck = format!(
+        "{head}{HERTZ_WALL}fix wall all wall/gran model hertz tangential history primitive type 2 zplane 0.0\n\
+         create_atoms 1 single -0.005 0 {z} units box\nset atom 1 diameter 0.001 density 2500 vx {v0}\n\
+         fix grav all gravity 9.81 vector 0 0 -1\nfix integr all nve/sphere\nthermo 500\nrun 25000\n",
+        head = deck_head(2, -0.01, 0.01),
+        z = radius - overlap,
+    );
+    let rows = run_ledger(dir.path(), &deck);
+    let last = rows.last().unwrap();
+    let expected = mass * v0 * v0 / 7.0;
+    let ke0 = rows[0]["ke_translational"];
+    println!(
+        "sliding sphere: friction {:e} J, expected m v0²/7 = {expected:e}; damping {:e}; KE rot/trans {}; max |residual| / KE0 {:e}",
+        last["d_friction"],
+        last["d_damping"],
+        last["ke_rotational"] / last["ke_translational"],
+        max_abs(&rows, "residual") / ke0
+    );
+    // Rolling: KE_rot / KE_trans = I ω² / m v² = 2/5.
+    assert!((last["ke_rotational"] / last["ke_translational"] - 0.4).abs() < 0.01);
+    assert!((last["d_friction"] / expected - 1.0).abs() < 0.02, "friction {:e} vs {expected:e}", last["d_friction"]);
+    assert!(max_abs(&rows, "residual") < 1e-4 * ke0);
+}
+
+/// 48 spheres of the paper's law (k1 1e3, k2 2.5e4, kadh 600 N/m, e 0.5, μ 0.7, EDEM rolling
+/// friction 0.85, kT = 2/7 kn) in a box of Hertz walls, settling under gravity.
+fn packing(dump_file: &str) -> String {
+    let mut atoms = String::new();
+    let mut id = 0;
+    for layer in 0..3 {
+        for row in 0..4 {
+            for col in 0..4 {
+                id += 1;
+                // A deterministic jitter, so the packing is not a lattice.
+                let jitter = |k: u32| ((id * 7919 + k * 104729) % 1000) as f64 / 1000.0 - 0.5;
+                let x = -0.0016 + 1.05e-3 * col as f64 + 5e-5 * jitter(1);
+                let y = -0.0016 + 1.05e-3 * row as f64 + 5e-5 * jitter(2);
+                let z = 0.00055 + 1.1e-3 * layer as f64;
+                atoms += &format!(
+                    "create_atoms 1 single {x} {y} {z} units box\nset atom {id} diameter 0.001 density 2500 vx {} vy {} vz {}\n",
+                    0.02 * jitter(3),
+                    0.02 * jitter(4),
+                    -0.05
+                );
+            }
+        }
+    }
+    let walls = [
+        ("bottom", "zplane 0.0"),
+        ("xlo", "xplane -0.0022"),
+        ("xhi", "xplane 0.0022"),
+        ("ylo", "yplane -0.0022"),
+        ("yhi", "yplane 0.0022"),
+    ]
+    .iter()
+    .map(|(id, w)| format!("fix {id} all wall/gran model hertz tangential history primitive type 2 {w}\n"))
+    .collect::<String>();
+    format!(
+        "{head}\
+         fix m1 all property/global youngsModulus peratomtype 5e7 5e7\n\
+         fix m2 all property/global poissonsRatio peratomtype 0.3 0.3\n\
+         fix m3 all property/global coefficientRestitution peratomtypepair 2 0.5 0.5 0.5 0.5\n\
+         fix m4 all property/global coefficientFriction peratomtypepair 2 0.7 0.4 0.4 0.4\n\
+         fix m5 all property/global coefficientRollingFriction peratomtypepair 2 0.85 0 0 0\n\
+         fix m6 all property/global eepaLoadingStiffness peratomtypepair 2 1e3 1e3 1e3 1e3\n\
+         fix m7 all property/global eepaUnloadingStiffness peratomtypepair 2 2.5e4 2.5e4 2.5e4 2.5e4\n\
+         fix m8 all property/global eepaAdhesionStiffness peratomtypepair 2 600 600 600 600\n\
+         fix m9 all property/global eepaOverlapExponent peratomtypepair 2 1 1 1 1\n\
+         fix m11 all property/global eepaAdhesionExponent peratomtypepair 2 1 1 1 1\n\
+         fix m12 all property/global eepaPullOffForce peratomtypepair 2 0 0 0 0\n\
+         fix m10 all property/global eepaTangentialStiffnessRatio peratomtypepair 2 0.2857142857142857 0.2857142857142857 0.2857142857142857 0.2857142857142857\n\
+         pair_style gran model eepa tangential history rolling_friction edem\npair_coeff * *\n\
+         {walls}{atoms}fix grav all gravity 9.81 vector 0 0 -1\nfix integr all nve/sphere\n\
+         {dump}thermo 250\nrun 25000\n",
+        head = deck_head(2, -0.005, 0.005),
+        dump = format!("dump d all custom 25000 {dump_file} {DUMP_COLUMNS}\ndump_modify d format \"%d{}\"\n", " %.17g".repeat(15)),
+    )
+}
+
+#[test]
+fn adhesive_packing_settling_under_gravity_balances_its_energy() {
+    let dir = tempfile::tempdir().unwrap();
+    let rows = run_ledger(dir.path(), &packing("dump.energy"));
+    let last = rows.last().unwrap();
+    let input = last["w_gravity"] + rows[0]["ke_translational"];
+    let residual = max_abs(&rows, "residual");
+    println!(
+        "adhesive packing: input {input:e} J; plastic {:e}, damping {:e}, friction {:e}, rolling {:e}; stored {:e}; KE {:e}; max |residual| {:e} ({:e} of the input)",
+        last["d_plastic"],
+        last["d_damping"],
+        last["d_friction"],
+        last["d_rolling"],
+        last["stored_normal"] + last["stored_tangential"],
+        last["ke_translational"] + last["ke_rotational"],
+        residual,
+        residual / input
+    );
+    assert!(residual < 1e-3 * input, "residual {residual:e} of {input:e}");
+    assert!(max_abs(&rows, "w_other") < 1e-9 * input, "all forces are attributed");
+    for column in ["d_plastic", "d_damping", "d_friction", "d_rolling"] {
+        assert!(last[column] > 1e-3 * input, "{column} = {:e}", last[column]);
+    }
+    // The ledger only reads: the same deck without it gives a bit-identical trajectory.
+    run_dem(dir.path(), &packing("dump.plain"));
+    let (worst, at, exact, total) = compare_dumps(&dir.path().join("dump.energy"), &dir.path().join("dump.plain"));
+    assert!(exact == total, "the ledger changed the trajectory: {worst:e} at {at}");
+}
