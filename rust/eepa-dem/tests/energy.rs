@@ -271,3 +271,51 @@ fn adhesive_packing_settling_under_gravity_balances_its_energy() {
     let (worst, at, exact, total) = compare_dumps(&dir.path().join("dump.energy"), &dir.path().join("dump.plain"));
     assert!(exact == total, "the ledger changed the trajectory: {worst:e} at {at}");
 }
+
+/// A 2-triangle square of half-width `a` at z = 0.
+fn plane_stl(a: f64) -> String {
+    format!(
+        "solid plane\n\
+         facet normal 0 0 1\n outer loop\n  vertex -{a} -{a} 0\n  vertex {a} -{a} 0\n  vertex {a} {a} 0\n endloop\nendfacet\n\
+         facet normal 0 0 1\n outer loop\n  vertex -{a} -{a} 0\n  vertex {a} {a} 0\n  vertex -{a} {a} 0\n endloop\nendfacet\n\
+         endsolid plane\n"
+    )
+}
+
+#[test]
+fn moving_mesh_lifting_a_sphere_does_the_work_the_ledger_books() {
+    // An STL plane moving up at 2 cm/s picks up a sphere resting on it: the wall's work goes
+    // into potential energy (gravity's negative work), kinetic energy and the damped bounce.
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("plane.stl"), plane_stl(0.004)).unwrap();
+    let (speed, steps, dt) = (0.02, 20000, 1e-6);
+    let deck = format!(
+        "{head}{HERTZ_WALL}fix plate all mesh/surface/stress file plane.stl type 2\n\
+         fix wall all wall/gran model hertz tangential history mesh n_meshes 1 meshes plate\n\
+         fix lift all move/mesh mesh plate linear 0 0 {speed}\n\
+         create_atoms 1 single 0.0003 0.0002 0.0005 units box\nset atom 1 diameter 0.001 density 2500 vx 0.01\n\
+         fix grav all gravity 9.81 vector 0 0 -1\nfix integr all nve/sphere\n\
+         dump d all custom {steps} dump.z id z\ndump_modify d format \"%d %.17g\"\n\
+         thermo 200\nrun {steps}\n",
+        head = deck_head(2, -0.01, 0.01),
+    );
+    let rows = run_ledger(dir.path(), &deck);
+    let last = rows.last().unwrap();
+    let mass = sphere_mass(5e-4, 2500.0);
+    let z_end = read_dump(&dir.path().join("dump.z"))[&(steps, 1)][0];
+    let lift = mass * 9.81 * (z_end - 0.0005);
+    println!(
+        "moving mesh: wall work {:e} J, m g Δz {lift:e} J, KE {:e}, damping {:e}, friction {:e}, max |residual| {:e}",
+        last["w_walls"],
+        last["ke_translational"] + last["ke_rotational"],
+        last["d_damping"],
+        last["d_friction"],
+        max_abs(&rows, "residual")
+    );
+    assert!((-last["w_gravity"] / lift - 1.0).abs() < 1e-6);
+    // Riding on the plate, the sphere gains m g v per second from the wall.
+    let riding = mass * 9.81 * speed * steps as f64 * dt;
+    assert!(last["w_walls"] > 0.95 * riding && last["w_walls"] < 1.5 * riding, "wall work {:e} vs {riding:e}", last["w_walls"]);
+    assert!(last["d_damping"] > 0.0);
+    assert!(max_abs(&rows, "residual") < 1e-4 * last["w_walls"]);
+}

@@ -625,6 +625,9 @@ pub fn begin_forces(engine: &mut Engine) {
 /// Hook: the set-up's forces are computed. The powers become the start of the trapezoid and
 /// the residual is zeroed here (a deck may change anything between runs).
 pub fn setup(engine: &mut Engine) {
+    if engine.scene.energy.is_none() {
+        return;
+    }
     let gravity = gravity_of(engine);
     let Some(ledger) = engine.scene.energy.as_deref_mut() else { return };
     let p = &engine.scene.particles;
@@ -639,6 +642,9 @@ pub fn setup(engine: &mut Engine) {
 
 /// Hook: the step's final integration is done (full-step velocities): integrate the powers.
 pub fn end_of_step(engine: &mut Engine) {
+    if engine.scene.energy.is_none() {
+        return;
+    }
     let gravity = gravity_of(engine);
     let dt = engine.settings.dt;
     let Some(ledger) = engine.scene.energy.as_deref_mut() else { return };
