@@ -221,6 +221,7 @@ fn packing(dump_file: &str) -> String {
     .iter()
     .map(|(id, w)| format!("fix {id} all wall/gran model hertz tangential history primitive type 2 {w}\n"))
     .collect::<String>();
+    let dump = format!("dump d all custom 25000 {dump_file} {DUMP_COLUMNS}\ndump_modify d format \"%d{}\"\n", " %.17g".repeat(15));
     format!(
         "{head}\
          fix m1 all property/global youngsModulus peratomtype 5e7 5e7\n\
@@ -239,7 +240,7 @@ fn packing(dump_file: &str) -> String {
          {walls}{atoms}fix grav all gravity 9.81 vector 0 0 -1\nfix integr all nve/sphere\n\
          {dump}thermo 250\nrun 25000\n",
         head = deck_head(2, -0.005, 0.005),
-        dump = format!("dump d all custom 25000 {dump_file} {DUMP_COLUMNS}\ndump_modify d format \"%d{}\"\n", " %.17g".repeat(15)),
+        dump = dump,
     )
 }
 
@@ -318,4 +319,97 @@ fn moving_mesh_lifting_a_sphere_does_the_work_the_ledger_books() {
     assert!(last["w_walls"] > 0.95 * riding && last["w_walls"] < 1.5 * riding, "wall work {:e} vs {riding:e}", last["w_walls"]);
     assert!(last["d_damping"] > 0.0);
     assert!(max_abs(&rows, "residual") < 1e-4 * last["w_walls"]);
+}
+
+/// Two spheres (1 and 1.2 mm) 12 µm apart colliding obliquely at 0.1 m/s, the first spinning,
+/// under `model`.
+fn oblique(model: &str, materials: &str, dt: f64, steps: u32) -> String {
+    format!(
+        "{head}timestep {dt}\n{materials}\npair_style gran {model}\npair_coeff * *\n\
+         create_atoms 1 single 0 0 0 units box\ncreate_atoms 1 single 0.001105 0.00012 0.00003 units box\n\
+         set atom 1 diameter 0.001 density 4350 vx 0.05 vy 0.004 omegaz 10 omegax -3\n\
+         set atom 2 diameter 0.0012 density 3000 vx -0.05\n\
+         fix integr all nve/sphere\nthermo 20\nrun {steps}\n",
+        head = deck_head(1, -0.01, 0.01),
+    )
+}
+
+const EEPA_ADHESIVE: &str = "\
+fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5
+fix m4 all property/global coefficientFriction peratomtypepair 1 0.7
+fix m5 all property/global coefficientRollingFriction peratomtypepair 1 0.85
+fix m6 all property/global eepaLoadingStiffness peratomtypepair 1 1e3
+fix m7 all property/global eepaUnloadingStiffness peratomtypepair 1 2.5e4
+fix m8 all property/global eepaAdhesionStiffness peratomtypepair 1 600
+fix m9 all property/global eepaOverlapExponent peratomtypepair 1 1
+fix m11 all property/global eepaAdhesionExponent peratomtypepair 1 1
+fix m12 all property/global eepaPullOffForce peratomtypepair 1 0
+fix m10 all property/global eepaTangentialStiffnessRatio peratomtypepair 1 1";
+
+const EDINBURGH_ADHESIVE: &str = "\
+fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5
+fix m4 all property/global coefficientFriction peratomtypepair 1 0.7
+fix m5 all property/global coefficientRollingFriction peratomtypepair 1 0.85
+fix m6 all property/global LoadingStiffness peratomtypepair 1 1000
+fix m7 all property/global UnloadingStiffness peratomtypepair 1 25
+fix m8 all property/global coefficientAdhesionStiffness peratomtypepair 1 0.6
+fix m9 all property/global overlapExponent scalar 1
+fix m10 all property/global adhesionExponent scalar 1
+fix m11 all property/global pullOffForce peratomtypepair 1 0
+fix m12 all property/global surfaceEnergy peratomtypepair 1 0";
+
+#[test]
+fn every_normal_model_balances_an_oblique_collision() {
+    let dir = tempfile::tempdir().unwrap();
+    let eepa_n15 = EEPA_ADHESIVE
+        .replace("eepaLoadingStiffness peratomtypepair 1 1e3", "eepaLoadingStiffness peratomtypepair 1 1e5")
+        .replace("eepaUnloadingStiffness peratomtypepair 1 2.5e4", "eepaUnloadingStiffness peratomtypepair 1 2.5e6")
+        .replace("eepaAdhesionStiffness peratomtypepair 1 600", "eepaAdhesionStiffness peratomtypepair 1 6e3")
+        .replace("eepaOverlapExponent peratomtypepair 1 1", "eepaOverlapExponent peratomtypepair 1 1.5")
+        .replace("eepaAdhesionExponent peratomtypepair 1 1", "eepaAdhesionExponent peratomtypepair 1 1.2");
+    let hooke = "fix m1 all property/global kn peratomtypepair 1 2000\nfix m2 all property/global kt peratomtypepair 1 800\n\
+                 fix m3 all property/global gamman peratomtypepair 1 2000\nfix m4 all property/global gammat peratomtypepair 1 1000\n\
+                 fix m5 all property/global coefficientFriction peratomtypepair 1 0.4\nfix m6 all property/global coefficientRollingFriction peratomtypepair 1 0.3";
+    let hertz = "fix m1 all property/global youngsModulus peratomtype 5e7\nfix m2 all property/global poissonsRatio peratomtype 0.3\n\
+                 fix m3 all property/global coefficientRestitution peratomtypepair 1 0.6\nfix m4 all property/global coefficientFriction peratomtypepair 1 0.5\n\
+                 fix m5 all property/global coefficientRollingFriction peratomtypepair 1 0.2";
+    let cases: [(&str, &str, &str, f64); 5] = [
+        ("eepa", "model eepa tangential history rolling_friction edem", EEPA_ADHESIVE, 1e-6),
+        ("eepa n 1.5 chi 1.2", "model eepa tangential history rolling_friction cdt", &eepa_n15, 2e-7),
+        ("edinburgh", "model edinburgh/stiffness tangential history rolling_friction edem fixKc on limitForce off", EDINBURGH_ADHESIVE, 1e-6),
+        ("hooke", "model hooke/stiffness tangential history rolling_friction epsd2", hooke, 1e-6),
+        ("hertz", "model hertz tangential history rolling_friction cdt", hertz, 2e-7),
+    ];
+    let mut plastic = HashMap::new();
+    for (label, model, materials, dt) in cases {
+        let steps = (4e-4 / dt) as u32;
+        let rows = run_ledger(dir.path(), &oblique(model, materials, dt, steps));
+        let ke0 = rows[0]["ke_translational"] + rows[0]["ke_rotational"];
+        let last = rows.last().unwrap();
+        let residual = max_abs(&rows, "residual");
+        println!(
+            "{label}: plastic {:e}, damping {:e}, friction {:e}, rolling {:e}, stored {:e}, KE {:e} of {ke0:e}; max |residual| / KE0 {:e}",
+            last["d_plastic"],
+            last["d_damping"],
+            last["d_friction"],
+            last["d_rolling"],
+            last["stored_normal"] + last["stored_tangential"] + last["stored_rolling"],
+            last["ke_translational"] + last["ke_rotational"],
+            residual / ke0
+        );
+        assert!(residual < 2e-3 * ke0, "{label}: residual {residual:e} of {ke0:e}");
+        assert!(max_abs(&rows, "w_other") < 1e-12 * ke0, "{label}: unattributed work");
+        // Damping and plastic dissipation are closed forms of what only dissipates; rolling
+        // (with the epsd2 spring) and friction are remainders, exact up to the step's error.
+        for (column, floor) in [("d_damping", 1e-12), ("d_plastic", 1e-12), ("d_rolling", 1e-5), ("d_friction", 1e-5)] {
+            let lowest = rows.iter().map(|r| r[column]).fold(f64::INFINITY, f64::min);
+            assert!(lowest >= -floor * ke0, "{label}: {column} went down to {lowest:e}");
+        }
+        assert!(last["d_damping"] > 0.0 && last["d_rolling"] > 0.0, "{label}");
+        plastic.insert(label, last["d_plastic"]);
+    }
+    // eepa with kT = kn is edinburgh/stiffness for n = 1: the same plastic dissipation.
+    assert!(plastic["eepa"] > 0.0 && plastic["eepa n 1.5 chi 1.2"] > 0.0);
+    assert!((plastic["eepa"] / plastic["edinburgh"] - 1.0).abs() < 1e-9, "{plastic:?}");
+    assert_eq!((plastic["hooke"], plastic["hertz"]), (0.0, 0.0));
 }

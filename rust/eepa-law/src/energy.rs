@@ -23,6 +23,8 @@
 //! closed loop dissipates its area: loading to δmax and unloading elastically dissipates
 //! ½ k1 δmax² (1 − k1/k2) for n = 1, i.e. the fraction 1 − e² with e = sqrt(k1/k2).
 
+#![allow(clippy::neg_cmp_op_on_partial_ord)] // `!(δ > 0)` also catches NaN, as in `normal`.
+
 use crate::normal::Branch;
 use crate::params::{NormalLaw, Shape};
 use crate::vector::Vec3;
