@@ -413,3 +413,41 @@ fn every_normal_model_balances_an_oblique_collision() {
     assert!((plastic["eepa"] / plastic["edinburgh"] - 1.0).abs() < 1e-9, "{plastic:?}");
     assert_eq!((plastic["hooke"], plastic["hertz"]), (0.0, 0.0));
 }
+
+#[test]
+fn rain_of_inserted_spheres_brings_in_its_kinetic_energy() {
+    // Two showers of 40 spheres at 0.5 m/s (insert/rate/region) falling into a hooke mould.
+    let dir = tempfile::tempdir().unwrap();
+    let deck = "atom_style granular\natom_modify map array\nboundary f f f\nnewton off\ncommunicate single vel yes\nunits si\n\
+         region domain block -0.01 0.01 -0.01 0.01 -0.001 0.07 units box\ncreate_box 1 domain\n\
+         neighbor 0.0002 bin\nneigh_modify delay 0\ntimestep 2e-6\n\
+         fix m1 all property/global kn peratomtypepair 1 2000\nfix m2 all property/global kt peratomtypepair 1 800\n\
+         fix m3 all property/global gamman peratomtypepair 1 100\nfix m4 all property/global gammat peratomtypepair 1 50\n\
+         fix m5 all property/global coefficientFriction peratomtypepair 1 0.4\n\
+         pair_style gran model hooke/stiffness tangential history\npair_coeff * *\n\
+         fix base all wall/gran model hooke/stiffness tangential history primitive type 1 zplane 0.0\n\
+         fix mould all wall/gran model hooke/stiffness tangential history primitive type 1 zcylinder 0.003 0.0 0.0\n\
+         fix gravi all gravity 9.81 vector 0.0 0.0 -1.0\n\
+         fix pts all particletemplate/sphere 15485863 atom_type 1 density constant 4350 radius constant 0.0005\n\
+         fix pdd all particledistribution/discrete 32452843 1 pts 1.0\n\
+         region rain cylinder z 0.0 0.0 0.0024 0.03 0.045 units box\n\
+         fix ins all insert/rate/region seed 86028157 distributiontemplate pdd nparticles 80 particlerate 8000 \
+         insert_every 2500 overlapcheck yes vel constant 0.0 0.0 -0.5 region rain ntry_mc 10000\n\
+         fix integr all nve/sphere\nthermo 1000\nrun 60000\n";
+    let rows = run_ledger(dir.path(), deck);
+    let last = rows.last().unwrap();
+    let expected = 80.0 * 0.5 * sphere_mass(5e-4, 4350.0) * 0.25;
+    let input = last["w_inserted"] + last["w_gravity"];
+    println!(
+        "rain: inserted {:e} J (expected {expected:e}), gravity {:e}, damping {:e}, friction {:e}, KE {:e}, max |residual| / input {:e}",
+        last["w_inserted"],
+        last["w_gravity"],
+        last["d_damping"],
+        last["d_friction"],
+        last["ke_translational"] + last["ke_rotational"],
+        max_abs(&rows, "residual") / input
+    );
+    assert!((last["w_inserted"] / expected - 1.0).abs() < 1e-9);
+    assert!(last["d_damping"] + last["d_friction"] > 0.9 * input, "the rain has landed");
+    assert!(max_abs(&rows, "residual") < 1e-3 * input);
+}
