@@ -451,3 +451,25 @@ fn rain_of_inserted_spheres_brings_in_its_kinetic_energy() {
     assert!(last["d_damping"] + last["d_friction"] > 0.9 * input, "the rain has landed");
     assert!(max_abs(&rows, "residual") < 1e-3 * input);
 }
+
+#[test]
+fn what_the_deck_changes_between_runs_is_booked_and_the_residual_carries_on() {
+    // An elastic collision in two runs; between them, mid-collision, the deck sets sphere 2's
+    // velocity to −0.08 m/s. The ledger books the kinetic-energy jump as w_deck at the second
+    // run's set-up, and the residual carries on as if nothing had happened.
+    let dir = tempfile::tempdir().unwrap();
+    let deck = head_on(1e-6, 1.0, 1e3, 0.0, 40).replace("run 40\n", "run 40\nset atom 2 vx -0.08\nrun 160\n");
+    let rows = run_ledger(dir.path(), &deck);
+    let at_40: Vec<_> = rows.iter().filter(|r| r["step"] == 40.0).collect();
+    assert_eq!(at_40.len(), 2, "the end of run 1 and the set-up of run 2");
+    let (end, setup) = (at_40[0], at_40[1]);
+    let booked = setup["w_deck"] - end["w_deck"];
+    let jump = setup["ke_translational"] - end["ke_translational"];
+    let last = rows.last().unwrap();
+    println!("deck change: w_deck {booked:e} J, KE jump {jump:e} J, max |residual| {:e}", max_abs(&rows, "residual"));
+    assert!((booked - jump).abs() < 1e-12 * jump.abs() && setup["stored_normal"] == end["stored_normal"]);
+    // Sphere 2 was nearly at rest mid-collision: the jump is close to ½ m (0.08 m/s)².
+    let full = 0.5 * sphere_mass(5e-4, 2500.0) * 0.08f64.powi(2);
+    assert!(booked > 0.5 * full && booked < full, "{booked:e} vs {full:e}");
+    assert!(max_abs(&rows, "residual") < 2e-3 * last["ke_translational"]);
+}

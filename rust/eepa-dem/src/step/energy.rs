@@ -36,7 +36,8 @@
 //!   law's own path, not a remainder; the stored normal energy is the law's closed form at
 //!   (δ, δmax) (Hertz: 2/5 kn δ²; hooke: ½ kn δ²).
 //!
-//! The residual (KE + stored + dissipated − work in, relative to its value at the run's set-up)
+//! The residual (KE + stored + dissipated − work in, relative to its value at the first set-up;
+//! what deck commands change between runs is work in too, `w_deck`)
 //! is therefore the difference between the trapezoid work of the normal elastic force and the
 //! closed forms of stored energy and plastic dissipation, plus the bounded Verlet term. Both
 //! are O(dt²) for a smooth history; each contact that forms or ends adds O(dt²) (the force is
@@ -243,7 +244,11 @@ pub struct Ledger {
     rolling_origin: f64,
     /// Kinetic energy brought in by inserted particles (less that of removed ones), J.
     inserted: f64,
-    /// The balance at the last set-up (the residual's zero), J.
+    /// What changed between the end of a run and the next run's set-up, J (deck commands).
+    deck: f64,
+    /// The balance at the end of the last step, J (to find what the deck changed).
+    last_total: Option<f64>,
+    /// The balance at the first set-up (the residual's zero), J.
     baseline: f64,
     started: bool,
 }
@@ -260,6 +265,7 @@ pub struct Balance {
     pub w_walls: f64,
     pub w_inserted: f64,
     pub w_other: f64,
+    pub w_deck: f64,
     pub d_damping: f64,
     pub d_plastic: f64,
     pub d_friction: f64,
@@ -278,6 +284,7 @@ impl Balance {
             - self.w_walls
             - self.w_inserted
             - self.w_other
+            - self.w_deck
     }
 
     /// The size of the terms, J: what the residual is small against.
@@ -292,6 +299,7 @@ impl Balance {
             self.w_walls,
             self.w_inserted,
             self.w_other,
+            self.w_deck,
             self.d_damping,
             self.d_plastic,
             self.d_friction,
@@ -303,7 +311,7 @@ impl Balance {
     }
 }
 
-pub const CSV_HEADER: &str = "step,time,ke_translational,ke_rotational,stored_normal,stored_tangential,stored_rolling,w_gravity,w_walls,w_inserted,w_other,d_damping,d_plastic,d_friction,d_rolling,residual,scale";
+pub const CSV_HEADER: &str = "step,time,ke_translational,ke_rotational,stored_normal,stored_tangential,stored_rolling,w_gravity,w_walls,w_inserted,w_other,w_deck,d_damping,d_plastic,d_friction,d_rolling,residual,scale";
 
 impl Ledger {
     /// A ledger writing its CSV to `path`.
@@ -325,6 +333,8 @@ impl Ledger {
             tangential_origin: 0.0,
             rolling_origin: 0.0,
             inserted: 0.0,
+            deck: 0.0,
+            last_total: None,
             baseline: 0.0,
             started: false,
         })
@@ -596,6 +606,7 @@ impl Ledger {
             w_walls: w[Q_HYS] + w[Q_DAMP] + w[Q_TAN],
             w_inserted: self.inserted,
             w_other: w[P_TOTAL] - (w[P_HYS] + w[P_DAMP] + w[P_TAN] + w[P_ROLL] + w[P_GRAVITY]),
+            w_deck: self.deck,
             d_damping: w[Q_DAMP] - w[P_DAMP],
             d_plastic: self.plastic,
             d_friction: tangential_absorbed - (self.stored_tangential - self.tangential_origin),
@@ -603,7 +614,7 @@ impl Ledger {
         }
     }
 
-    /// The residual now: the balance less its value at the last set-up, J.
+    /// The residual now: the balance less its value at the first set-up, J.
     pub fn residual(&self, p: &Particles) -> f64 {
         self.balance(p).total() - self.baseline
     }
@@ -622,8 +633,10 @@ pub fn begin_forces(engine: &mut Engine) {
     }
 }
 
-/// Hook: the set-up's forces are computed. The powers become the start of the trapezoid and
-/// the residual is zeroed here (a deck may change anything between runs).
+/// Hook: the set-up's forces are computed. The powers become the start of the trapezoid; the
+/// first set-up is the residual's zero; at a later one, whatever the deck changed since the
+/// last step (velocities set, a wall removed with the energy stored in its contacts, spheres
+/// inserted at set-up) is booked as `w_deck`, so the residual carries on.
 pub fn setup(engine: &mut Engine) {
     if engine.scene.energy.is_none() {
         return;
@@ -637,7 +650,12 @@ pub fn setup(engine: &mut Engine) {
         ledger.rolling_origin = ledger.stored_rolling;
         ledger.started = true;
     }
-    ledger.baseline = ledger.balance(p).total();
+    let now = ledger.balance(p).total();
+    match ledger.last_total {
+        Some(before) => ledger.deck += now - before,
+        None => ledger.baseline = now,
+    }
+    ledger.last_total = Some(ledger.balance(p).total());
 }
 
 /// Hook: the step's final integration is done (full-step velocities): integrate the powers.
@@ -653,6 +671,7 @@ pub fn end_of_step(engine: &mut Engine) {
         ledger.work[k] += 0.5 * dt * (ledger.power[k] + now[k]);
     }
     ledger.power = now;
+    ledger.last_total = Some(ledger.balance(&engine.scene.particles).total());
 }
 
 /// Hook, before a neighbour rebuild: the kinetic energy, to find what insertion (or the loss
@@ -689,6 +708,7 @@ pub fn write_row(engine: &mut Engine) -> Result<(), String> {
         b.w_walls,
         b.w_inserted,
         b.w_other,
+        b.w_deck,
         b.d_damping,
         b.d_plastic,
         b.d_friction,
