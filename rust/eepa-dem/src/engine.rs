@@ -228,8 +228,14 @@ impl Engine {
         self.out.flush();
         let out = std::mem::take(&mut self.out);
         let progress = self.progress;
+        // The energy ledger is the command line's: it survives `clear` and starts over.
+        let energy = self.scene.energy.take().map(|mut ledger| {
+            ledger.start_over();
+            ledger
+        });
         *self = Engine::new(out);
         self.progress = progress;
+        self.scene.energy = energy;
     }
 
     fn read_data(&mut self, args: &[String]) -> Result<(), String> {

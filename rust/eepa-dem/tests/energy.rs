@@ -473,3 +473,17 @@ fn what_the_deck_changes_between_runs_is_booked_and_the_residual_carries_on() {
     assert!(booked > 0.5 * full && booked < full, "{booked:e} vs {full:e}");
     assert!(max_abs(&rows, "residual") < 2e-3 * last["ke_translational"]);
 }
+
+#[test]
+fn the_ledger_starts_over_after_clear() {
+    let dir = tempfile::tempdir().unwrap();
+    let one = head_on(1e-6, 1.0, 1e3, 0.0, 100);
+    let rows = run_ledger(dir.path(), &format!("{one}clear\n{one}"));
+    let starts: Vec<usize> = rows.iter().enumerate().filter(|(_, r)| r["step"] == 0.0).map(|(k, _)| k).collect();
+    assert_eq!(starts.len(), 2, "two simulations");
+    let (first, second) = (&rows[starts[0]..starts[1]], &rows[starts[1]..]);
+    assert_eq!(first.len(), second.len());
+    for (a, b) in first.iter().zip(second) {
+        assert_eq!(a, b, "the second simulation's ledger is the first's");
+    }
+}

@@ -340,6 +340,26 @@ impl Ledger {
         })
     }
 
+    /// Forget everything but the file (a deck's `clear` starts a new simulation; its rows
+    /// follow, from step 0).
+    pub fn start_over(&mut self) {
+        self.channels = Channels::default();
+        self.wall_power = [0.0; 3];
+        self.stored_normal = 0.0;
+        self.stored_tangential = 0.0;
+        self.stored_rolling = 0.0;
+        self.plastic = 0.0;
+        self.power = [0.0; NPOWER];
+        self.work = [0.0; NPOWER];
+        self.tangential_origin = 0.0;
+        self.rolling_origin = 0.0;
+        self.inserted = 0.0;
+        self.deck = 0.0;
+        self.last_total = None;
+        self.baseline = 0.0;
+        self.started = false;
+    }
+
     /// Start a force evaluation of `n` particles: clear the channels and the stored sums.
     pub fn begin_forces(&mut self, n: usize) {
         let c = &mut self.channels;
