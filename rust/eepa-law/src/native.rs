@@ -59,6 +59,20 @@ impl NativeNormal {
         let kt = law.params.tangential_stiffness_ratio * normal.stiffness;
         let gammat =
             if tangential_damping { crate::normal::damping_coefficient(&law.normal, effective_mass, kt) } else { 0.0 };
+        Self::from_eepa_damped(exponents, law, normal, overlap, eepa_friction_limit, gammat)
+    }
+
+    /// [`NativeNormal::from_eepa`] with γt given (engines that cache it per pair).
+    #[inline(always)]
+    pub fn from_eepa_damped<E: Exponents>(
+        exponents: E,
+        law: &crate::params::Law,
+        normal: &NormalForce,
+        overlap: f64,
+        eepa_friction_limit: bool,
+        gammat: f64,
+    ) -> NativeNormal {
+        let kt = law.params.tangential_stiffness_ratio * normal.stiffness;
         let friction_normal_force = if eepa_friction_limit {
             let adhesion = if normal.branch == Branch::Virgin {
                 crate::normal::adhesion_limit(exponents, &law.normal, overlap)

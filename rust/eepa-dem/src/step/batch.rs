@@ -293,7 +293,7 @@ impl Input {
         radius: [(f64, f64); 2],
         velocity: [(Vec3, Vec3); 2],
         omega: [(Vec3, Vec3); 2],
-        constants: [[f64; 3]; 2],
+        constants: [[f64; 4]; 2],
         history: [&[f64]; 2],
     ) -> Input {
         let d = |k: usize| {
@@ -440,7 +440,7 @@ mod tests {
         bodies: Bodies,
         params: EdinburghStiffness,
         sub: SubModels,
-        constants: [f64; 3],
+        constants: [f64; 4],
         history: [f64; 4],
     }
 
@@ -486,7 +486,7 @@ mod tests {
                 friction: rng.range(0.0, 1.0),
                 rolling_friction: rng.range(0.0, 1.0),
             },
-            constants: [meff, params.damping(meff), ri * rj / (ri + rj)],
+            constants: [meff, params.damping(meff), ri * rj / (ri + rj), 0.0],
             history: [max_overlap, shear[0], shear[1], shear[2]],
             params,
         }

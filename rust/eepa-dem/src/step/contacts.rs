@@ -26,7 +26,7 @@ pub struct PairContacts {
     /// Listed pairs (particle indices, i < j), sorted.
     pub pairs: Vec<[u32; 2]>,
     /// Per-pair constants cached at the build (m*, a law-specific value, R*).
-    pub constants: Vec<[f64; 3]>,
+    pub constants: Vec<crate::step::force::PairConstants>,
     /// History of pair k at k·stride .. (k+1)·stride.
     pub history: Vec<f64>,
     /// LIGGGHTS' contact flag: the pair touched since the last rebuild, its history is live.

@@ -21,19 +21,22 @@ use crate::step::contacts::{PairContacts, PairOutput};
 /// pays for its buffers, small enough for two cores to share a 2,500-sphere packing.
 pub const BLOCK_PAIRS: usize = 4096;
 
+/// Per-pair constants cached at a neighbour build (see [`ContactKernel::pair_constants`]).
+pub type PairConstants = [f64; 4];
+
 /// One contact model, for particle pairs and for a sphere against a wall.
 pub trait ContactKernel: Sync {
     /// Constants of pair (i, j) that stay fixed while the pair is listed, cached at each
-    /// neighbour build: `[m*, law-specific, R* = RiRj/(Ri+Rj)]`.
-    fn pair_constants(&self, itype: u32, jtype: u32, mass_i: f64, mass_j: f64, radius_i: f64, radius_j: f64) -> [f64; 3] {
+    /// neighbour build: `[m*, law-specific, R* = RiRj/(Ri+Rj), law-specific]`.
+    fn pair_constants(&self, itype: u32, jtype: u32, mass_i: f64, mass_j: f64, radius_i: f64, radius_j: f64) -> PairConstants {
         let _ = (itype, jtype);
-        [mass_i * mass_j / (mass_i + mass_j), 0.0, radius_i * radius_j / (radius_i + radius_j)]
+        [mass_i * mass_j / (mass_i + mass_j), 0.0, radius_i * radius_j / (radius_i + radius_j), 0.0]
     }
 
     /// Forces of pair (i, j); `constants` from [`ContactKernel::pair_constants`], `history`
     /// the pair's slice (zeros for a new contact).
     #[allow(clippy::too_many_arguments)]
-    fn pair(&self, itype: u32, jtype: u32, kin: &Kinematics, bodies: &Bodies, constants: [f64; 3], dt: f64, history: &mut [f64], update: bool) -> ContactForces;
+    fn pair(&self, itype: u32, jtype: u32, kin: &Kinematics, bodies: &Bodies, constants: PairConstants, dt: f64, history: &mut [f64], update: bool) -> ContactForces;
 
     /// The constants of the batched form of this kernel for two contacts of types
     /// (it[k], jt[k]) (see [`batch`]), or `None` if it has none. Constant per kernel type.
@@ -150,12 +153,12 @@ impl<E: Exponents + Sync, S: SubKinds> ContactKernel for Edinburgh<'_, E, S> {
         let p = [self.params.get(it[0], jt[0]), self.params.get(it[1], jt[1])];
         Some((batch::Params::new(p, [s0.friction, s1.friction], [s0.rolling_friction, s1.rolling_friction]), cdt))
     }
-    fn pair_constants(&self, it: u32, jt: u32, mi: f64, mj: f64, ri: f64, rj: f64) -> [f64; 3] {
+    fn pair_constants(&self, it: u32, jt: u32, mi: f64, mj: f64, ri: f64, rj: f64) -> PairConstants {
         let meff = mi * mj / (mi + mj);
-        [meff, self.params.get(it, jt).damping(meff), ri * rj / (ri + rj)]
+        [meff, self.params.get(it, jt).damping(meff), ri * rj / (ri + rj), 0.0]
     }
     #[inline(always)]
-    fn pair(&self, it: u32, jt: u32, kin: &Kinematics, b: &Bodies, c: [f64; 3], dt: f64, h: &mut [f64], update: bool) -> ContactForces {
+    fn pair(&self, it: u32, jt: u32, kin: &Kinematics, b: &Bodies, c: PairConstants, dt: f64, h: &mut [f64], update: bool) -> ContactForces {
         let (normal_history, rest) = h.split_at_mut(1);
         let n = native::edinburgh_stiffness_damped(self.exponents, self.params.get(it, jt), kin.overlap, kin.normal_velocity, c[1], &mut normal_history[0]);
         native::finish_pair_with_radius(&self.sub.get(it, jt), &n, kin, b, c[2], dt, rest, update)
@@ -176,7 +179,7 @@ pub struct Hooke<'a, S> {
 
 impl<S: SubKinds> ContactKernel for Hooke<'_, S> {
     #[inline(always)]
-    fn pair(&self, it: u32, jt: u32, kin: &Kinematics, b: &Bodies, c: [f64; 3], dt: f64, h: &mut [f64], update: bool) -> ContactForces {
+    fn pair(&self, it: u32, jt: u32, kin: &Kinematics, b: &Bodies, c: PairConstants, dt: f64, h: &mut [f64], update: bool) -> ContactForces {
         let n = native::hooke_stiffness(self.params.get(it, jt), kin.overlap, kin.normal_velocity, c[0]);
         native::finish_pair_with_radius(&self.sub.get(it, jt), &n, kin, b, c[2], dt, h, update)
     }
@@ -195,12 +198,12 @@ pub struct HertzKernel<'a, S> {
 
 impl<S: SubKinds> ContactKernel for HertzKernel<'_, S> {
     #[inline(always)]
-    fn pair_constants(&self, _it: u32, _jt: u32, mi: f64, mj: f64, ri: f64, rj: f64) -> [f64; 3] {
+    fn pair_constants(&self, _it: u32, _jt: u32, mi: f64, mj: f64, ri: f64, rj: f64) -> PairConstants {
         let reff = ri * rj / (ri + rj);
-        [mi * mj / (mi + mj), reff, reff]
+        [mi * mj / (mi + mj), reff, reff, 0.0]
     }
     #[inline(always)]
-    fn pair(&self, it: u32, jt: u32, kin: &Kinematics, b: &Bodies, c: [f64; 3], dt: f64, h: &mut [f64], update: bool) -> ContactForces {
+    fn pair(&self, it: u32, jt: u32, kin: &Kinematics, b: &Bodies, c: PairConstants, dt: f64, h: &mut [f64], update: bool) -> ContactForces {
         let n = native::hertz(self.params.get(it, jt), c[1], kin.overlap, kin.normal_velocity, c[0]);
         native::finish_pair_with_radius(&self.sub.get(it, jt), &n, kin, b, c[2], dt, h, update)
     }
@@ -226,13 +229,50 @@ impl<E: Exponents + Sync, S: SubKinds> Eepa<'_, E, S> {
         let n = eepa_law::normal_force(self.exponents, &law.normal, kin.overlap, kin.normal_velocity, meff, max_overlap);
         NativeNormal::from_eepa(self.exponents, law, &n, kin.overlap, meff, self.tangential_damping, self.eepa_friction_limit)
     }
+
+    /// [`Eepa::normal`] for n = χ = 1 with the pair's damping coefficients γn (`c[1]`) and γt
+    /// (`c[3]`) cached: the stiffnesses they come from are constant, so the same expression
+    /// gives the same bits once per neighbour build instead of twice per contact and step.
+    #[inline(always)]
+    fn normal_linear(&self, law: &eepa_law::Law, kin: &Kinematics, c: PairConstants, max_overlap: &mut f64) -> NativeNormal {
+        let hys = eepa_law::hysteresis(self.exponents, &law.normal, kin.overlap, max_overlap);
+        if hys.branch == eepa_law::Branch::Separated {
+            return self.normal(law, kin, c[0], max_overlap);
+        }
+        let n = eepa_law::NormalForce {
+            force: -c[1] * kin.normal_velocity + hys.force + law.normal.f0,
+            elastic_force: hys.force + law.normal.f0,
+            adhesion: hys.adhesion,
+            stiffness: law.normal.k1,
+            damping: c[1],
+            branch: hys.branch,
+        };
+        let mut native = NativeNormal::from_eepa_damped(self.exponents, law, &n, kin.overlap, self.eepa_friction_limit, if self.tangential_damping { c[3] } else { 0.0 });
+        native.gamman = c[1];
+        native
+    }
 }
 
 impl<E: Exponents + Sync, S: SubKinds> ContactKernel for Eepa<'_, E, S> {
+    fn pair_constants(&self, it: u32, jt: u32, mi: f64, mj: f64, ri: f64, rj: f64) -> PairConstants {
+        let meff = mi * mj / (mi + mj);
+        let law = self.laws.get(it, jt);
+        let kt = law.params.tangential_stiffness_ratio * law.normal.k1;
+        [
+            meff,
+            eepa_law::normal::damping_coefficient(&law.normal, meff, law.normal.k1),
+            ri * rj / (ri + rj),
+            eepa_law::normal::damping_coefficient(&law.normal, meff, kt),
+        ]
+    }
     #[inline(always)]
-    fn pair(&self, it: u32, jt: u32, kin: &Kinematics, b: &Bodies, c: [f64; 3], dt: f64, h: &mut [f64], update: bool) -> ContactForces {
+    fn pair(&self, it: u32, jt: u32, kin: &Kinematics, b: &Bodies, c: PairConstants, dt: f64, h: &mut [f64], update: bool) -> ContactForces {
         let (normal_history, rest) = h.split_at_mut(1);
-        let n = self.normal(self.laws.get(it, jt), kin, c[0], &mut normal_history[0]);
+        let n = if E::LINEAR {
+            self.normal_linear(self.laws.get(it, jt), kin, c, &mut normal_history[0])
+        } else {
+            self.normal(self.laws.get(it, jt), kin, c[0], &mut normal_history[0])
+        };
         native::finish_pair_with_radius(&self.sub.get(it, jt), &n, kin, b, c[2], dt, rest, update)
     }
     #[inline(always)]
@@ -253,7 +293,7 @@ pub struct EepaMixed<'a, S> {
 }
 
 impl<S: SubKinds> ContactKernel for EepaMixed<'_, S> {
-    fn pair(&self, it: u32, jt: u32, kin: &Kinematics, b: &Bodies, c: [f64; 3], dt: f64, h: &mut [f64], update: bool) -> ContactForces {
+    fn pair(&self, it: u32, jt: u32, kin: &Kinematics, b: &Bodies, c: PairConstants, dt: f64, h: &mut [f64], update: bool) -> ContactForces {
         let law = self.laws.get(it, jt);
         with_shape!(law.normal.shape, e => Eepa {
             laws: self.laws,
@@ -403,7 +443,7 @@ fn touching_pairs(p: &ParticleView, pairs: &[[u32; 2]], active: &mut [bool], out
 
 /// The contact of overlapping pair `pair` (both indices < the view's length).
 #[inline(always)]
-fn contact<K: ContactKernel>(kernel: &K, p: &ParticleView, pair: [u32; 2], constants: [f64; 3], history: &mut [f64], dt: f64, update: bool) -> ContactForces {
+fn contact<K: ContactKernel>(kernel: &K, p: &ParticleView, pair: [u32; 2], constants: PairConstants, history: &mut [f64], dt: f64, update: bool) -> ContactForces {
     let (i, j) = (pair[0] as usize, pair[1] as usize);
     let xi = p.x[i];
     let xj = p.x[j];
@@ -450,7 +490,7 @@ pub fn pair_constants<K: ContactKernel>(kernel: &K, p: ParticleView, contacts: &
 /// One block's share of the pair arrays, and where its sums go (indexed by particle).
 struct BlockWork<'a> {
     pairs: &'a [[u32; 2]],
-    constants: &'a [[f64; 3]],
+    constants: &'a [PairConstants],
     history: &'a mut [f64],
     touched: &'a mut [bool],
     active: &'a mut [bool],
