@@ -33,6 +33,19 @@ extern "C" {
 /* Most history doubles any configuration needs (see eepa_history_size). */
 #define EEPA_MAX_HISTORY 7u
 
+/* The largest overlap a run should accept, as a fraction of the smaller radius of the two
+ * bodies (the sphere's radius at a wall): the instability limit both engines stop at, where
+ * the smaller sphere's centre reaches the other's surface. An integration above its stable
+ * time step (eepa_stable_timestep) grows the overlaps geometrically and crosses it within a
+ * few steps, long before a value overflows. (A constant: adding it changes no struct or
+ * function of this ABI.) */
+#define EEPA_MAX_OVERLAP_FRACTION 1.0
+
+/* The largest approach or separation per step of a contact, |vn| dt, as a fraction of the
+ * smaller radius: a contact that bounces its bodies apart faster than it can be resolved
+ * (energy pumped into the bounces of an unstable integration) is stopped there. */
+#define EEPA_MAX_STEP_FRACTION 0.5
+
 typedef enum eepa_status {
     EEPA_OK = 0,
     EEPA_ERR_NULL_POINTER = 1,   /* a required pointer argument was NULL */

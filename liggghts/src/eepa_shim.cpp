@@ -8,9 +8,11 @@
 #include <cstring>
 #include <sstream>
 
+#include "atom.h"
 #include "comm.h"
 #include "error.h"
 #include "lammps.h"
+#include "update.h"
 
 namespace EepaShim {
 
@@ -150,6 +152,38 @@ void contact_failed(LAMMPS_NS::LAMMPS *lmp, const char *model, int32_t status, i
     std::ostringstream message;
     message << "eepa (" << model << "): the law refused a contact between types " << itype
             << " and " << jtype << ": " << (detail.empty() ? eepa_status_message(status) : detail.c_str());
+    lmp->error->one(FLERR, message.str().c_str());
+}
+
+void contact_unstable(LAMMPS_NS::LAMMPS *lmp, const char *model, const eepa_prepared &law, int i, int j,
+                      bool is_wall, double overlap, double travel, double radius, double effective_mass)
+{
+    std::ostringstream message;
+    message.precision(4);
+    message << "eepa (" << model << "): unstable run at step " << lmp->update->ntimestep << ": the contact of atom "
+            << lmp->atom->tag[i];
+    if (is_wall)
+        message << " with a wall";
+    else
+        message << " and atom " << lmp->atom->tag[j];
+    if (overlap > EEPA_MAX_OVERLAP_FRACTION * radius)
+        message << " overlaps by " << overlap << " m, " << 100.0 * overlap / radius << " % of the smaller radius "
+                << radius << " m (the limit is " << 100.0 * EEPA_MAX_OVERLAP_FRACTION << " %)";
+    else
+        message << " closes or opens by " << travel << " m in one step, " << 100.0 * travel / radius
+                << " % of the smaller radius " << radius << " m (the limit is " << 100.0 * EEPA_MAX_STEP_FRACTION << " %)";
+    // The estimate eepa-dem reports too: the unloading branch's spring at 1 % of the radius,
+    // m* = the contact's (two bodies of 2 m* each).
+    eepa_timestep_estimate estimate;
+    const double dt = lmp->update->dt;
+    if (eepa_stable_timestep(&law, 2.0 * effective_mass, 2.0 * effective_mass, 0.01 * radius, &estimate) == EEPA_OK) {
+        message << "; the time step " << dt << " s is " << dt / estimate.spring_damped
+                << " x this contact's stable estimate " << estimate.spring_damped << " s (2 sqrt(m*/k) of the unloading branch)";
+        if (dt > estimate.spring_damped)
+            message << ": the integration is unstable; reduce the time step below the estimate";
+        else
+            message << ": a particle with several stiff contacts can be unstable below the one-contact estimate (reduce the time step), or the contacts are too soft for the loads";
+    }
     lmp->error->one(FLERR, message.str().c_str());
 }
 

@@ -74,6 +74,14 @@ private:
  * message. Kept out of line: the contact loop only tests the status. */
 void contact_failed(LAMMPS_NS::LAMMPS *lmp, const char *model, int32_t status, int itype, int jtype);
 
+/* Stops the run (error->one) for a contact whose overlap exceeds EEPA_MAX_OVERLAP_FRACTION
+ * of the smaller radius `radius`, or whose approach or separation in one step `travel`
+ * (|vn| dt) exceeds EEPA_MAX_STEP_FRACTION of it: names the step, the atoms (IDs; a wall
+ * contact names its atom), what was exceeded, and the time step against this contact's
+ * stable estimate 2 sqrt(m* / k) (eepa_stable_timestep). `i`, `j` are local atom indices. */
+void contact_unstable(LAMMPS_NS::LAMMPS *lmp, const char *model, const eepa_prepared &law, int i, int j,
+                      bool is_wall, double overlap, double travel, double radius, double effective_mass);
+
 } // namespace EepaShim
 
 #endif

@@ -26,6 +26,8 @@ NORMAL_MODEL(EEPA,eepa,40)
 #include "normal_model_base.h"
 #include "atom.h"
 #include "error.h"
+#include "update.h"
+#include <cmath>
 #include "eepa_shim.h"
 
 namespace LIGGGHTS {
@@ -116,6 +118,19 @@ public:
     {
         const eepa_prepared &law = prepared.at(sidata.itype, sidata.jtype);
         double *const max_overlap = &sidata.contact_history[history_offset];
+
+        // The instability detector: an overlap past EEPA_MAX_OVERLAP_FRACTION of the smaller
+        // radius, or an approach/separation per step past EEPA_MAX_STEP_FRACTION of it, means
+        // the time step is above the contact's stable limit (or the contact is far too soft
+        // for its load); stop with the step and the atoms rather than run on into NaN. Two
+        // comparisons per contact; the message is built out of line.
+        const double smaller_radius =
+            (sidata.is_wall || sidata.radi < sidata.radj) ? sidata.radi : sidata.radj;
+        const double travel = std::fabs(sidata.vn) * update->dt;
+        if (sidata.deltan > EEPA_MAX_OVERLAP_FRACTION * smaller_radius ||
+            travel > EEPA_MAX_STEP_FRACTION * smaller_radius)
+            EepaShim::contact_unstable(lmp, "model eepa", law, sidata.i, sidata.j, sidata.is_wall,
+                                       sidata.deltan, travel, smaller_radius, sidata.meff);
 
         eepa_normal_input input;
         input.overlap = sidata.deltan;

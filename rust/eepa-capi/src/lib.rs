@@ -38,6 +38,11 @@ const VERSION: &CStr = match CStr::from_bytes_with_nul(concat!("eepa ", env!("CA
     Err(_) => panic!("version string"),
 };
 
+// The header's instability limits are the law's: the LIGGGHTS shim and eepa-dem stop at the
+// same overlap.
+const _: () = assert!(EEPA_MAX_OVERLAP_FRACTION == timestep::MAX_OVERLAP_FRACTION);
+const _: () = assert!(EEPA_MAX_STEP_FRACTION == timestep::MAX_STEP_FRACTION);
+
 #[no_mangle]
 pub extern "C" fn eepa_abi_version() -> u32 {
     EEPA_ABI_VERSION

@@ -4,6 +4,25 @@ use std::f64::consts::PI;
 
 use crate::params::{NormalLaw, Shape};
 
+/// The largest overlap a run accepts, as a fraction of the smaller radius of the two bodies
+/// (the sphere's radius at a wall): the geometric limit, where the smaller sphere's centre
+/// reaches the other's surface (a sphere's centre reaches the wall). An explicit integration
+/// above its stable step grows the overlaps geometrically, so they cross it within a few
+/// steps, long before anything overflows; a stable run does not come near it (the paper's
+/// consolidation at 80 kPa, with its soft k1 = 1e3 N/m contacts, peaks at 37 % at CI scale).
+/// Both engines stop there: eepa-dem's instability detector and the LIGGGHTS shim's
+/// `model eepa`.
+pub const MAX_OVERLAP_FRACTION: f64 = 1.0;
+
+/// The largest distance a body may travel in one step, as a fraction of its radius (in
+/// LIGGGHTS, the largest approach or separation |vn| dt of a contact, as a fraction of the
+/// smaller radius). A contact that bounces a particle off before its overlap grows (one wall,
+/// nothing behind) pumps energy into the bounces instead of the overlap: the speed grows
+/// bounce by bounce until no contact can be resolved in time (the overlap per step is then
+/// as large as the overlap itself). Stable runs stay far below: a rain at 1 m/s with the
+/// paper's 1e-6 s step travels 0.2 % of the radius per step.
+pub const MAX_STEP_FRACTION: f64 = 0.5;
+
 /// Critical steps of explicit (velocity-Verlet) integration for one contact.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TimestepEstimate {

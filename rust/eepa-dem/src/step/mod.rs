@@ -11,6 +11,7 @@ pub mod contacts;
 pub mod force;
 pub mod integrate;
 pub mod neighbour;
+pub mod stability;
 pub mod timestep;
 
 use std::time::Instant;
@@ -43,6 +44,8 @@ pub struct StepState {
     pub next_sort: u64,
     /// Bins of the current run's sorting.
     pub sort_bins: Option<SortBins>,
+    /// The instability detector's margin (stability.rs).
+    pub stability: stability::Monitor,
 }
 
 /// `run N [upto] [pre yes|no] [post yes|no]`.
@@ -492,5 +495,6 @@ pub fn one_step(engine: &mut Engine, vars: Option<VariableReader>) -> Result<(),
     compute_forces(engine, true);
     each_fix(engine, true, |f, ctx| f.final_integrate(ctx));
     end_of_step(engine, vars, false)?;
-    check_finite(engine)
+    check_finite(engine)?;
+    stability::check(engine)
 }

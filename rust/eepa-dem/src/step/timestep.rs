@@ -14,6 +14,17 @@ use crate::scene::materials::{NormalLaws, ResolvedGran};
 pub struct Estimate {
     pub seconds: f64,
     pub what: String,
+    /// The contacts it is for.
+    pub of: EstimateOf,
+}
+
+/// Which contacts an estimate is for.
+#[derive(Clone, Debug, PartialEq)]
+pub enum EstimateOf {
+    /// Particle pairs of types (i, j), i ≤ j, 1-based.
+    Pair(u32, u32),
+    /// Particles of type i (1-based) against the wall of this fix ID.
+    Wall(u32, String),
 }
 
 /// Smallest mass and radius per type among the particles (None for absent types).
@@ -37,6 +48,12 @@ fn estimates_of(engine: &Engine, law: &ResolvedGran, wall: Option<(&str, u32)>, 
     let Ok(domain) = engine.scene.domain() else { return };
     let n = domain.ntypes;
     let types = per_type(engine, n);
+    let mut counts = vec![0usize; n];
+    for &t in &engine.scene.particles.kind {
+        if let Some(c) = counts.get_mut(t as usize - 1) {
+            *c += 1;
+        }
+    }
     let contact = |i: usize, j: usize| match wall {
         None => format!("particle-particle contacts of types {i}-{j} (pair_style gran model {})", law.spec.normal.name()),
         Some((id, _)) => format!("particle-wall contacts of type {i} with fix {id} (model {})", law.spec.normal.name()),
@@ -47,7 +64,14 @@ fn estimates_of(engine: &Engine, law: &ResolvedGran, wall: Option<(&str, u32)>, 
     };
     for (i, j) in pairs {
         let Some((mi, ri, rho)) = types[i - 1] else { continue };
+        let of = match wall {
+            None => EstimateOf::Pair(i as u32, j as u32),
+            Some((id, _)) => EstimateOf::Wall(i as u32, id.to_string()),
+        };
         let (mj, label_j) = match wall {
+            // A pair of one type needs two particles of it: a lone sphere on a wall has no
+            // particle-particle contact to limit its step.
+            None if i == j && counts[i - 1] < 2 => continue,
             None => match types[j - 1] {
                 Some((m, _, _)) => (Some(m), j),
                 None => continue,
@@ -66,11 +90,11 @@ fn estimates_of(engine: &Engine, law: &ResolvedGran, wall: Option<(&str, u32)>, 
             NormalLaws::Edinburgh { params, .. } => {
                 let p = &params.values[idx(params.n)];
                 let k2 = p.k1 * p.unloading_ratio;
-                out.push(Estimate { seconds: 2.0 * (meff / k2).sqrt(), what: format!("{}, spring of the unloading branch 2*sqrt(m*/k2)", contact(i, label_j)) });
+                out.push(Estimate { seconds: 2.0 * (meff / k2).sqrt(), what: format!("{}, spring of the unloading branch 2*sqrt(m*/k2)", contact(i, label_j)), of: of.clone() });
             }
             NormalLaws::Hooke(params) => {
                 let p = &params.values[idx(params.n)];
-                out.push(Estimate { seconds: 2.0 * (meff / p.kn).sqrt(), what: format!("{}, spring 2*sqrt(m*/kn)", contact(i, label_j)) });
+                out.push(Estimate { seconds: 2.0 * (meff / p.kn).sqrt(), what: format!("{}, spring 2*sqrt(m*/kn)", contact(i, label_j)), of: of.clone() });
             }
             NormalLaws::Eepa { laws, .. } => {
                 let l = &laws.values[idx(laws.n)];
@@ -80,7 +104,7 @@ fn estimates_of(engine: &Engine, law: &ResolvedGran, wall: Option<(&str, u32)>, 
                     None => (mi, f64::INFINITY),
                 };
                 let e = spring_timestep(&l.normal, m1, if m2.is_finite() { m2 } else { 1e300 }, 0.01 * ri);
-                out.push(Estimate { seconds: e.spring_damped, what: format!("{}, spring of the unloading branch", contact(i, label_j)) });
+                out.push(Estimate { seconds: e.spring_damped, what: format!("{}, spring of the unloading branch", contact(i, label_j)), of: of.clone() });
             }
             NormalLaws::Hertz(_) => {
                 let props = &engine.scene.properties;
@@ -89,7 +113,7 @@ fn estimates_of(engine: &Engine, law: &ResolvedGran, wall: Option<(&str, u32)>, 
                 };
                 let nu = poisson[i - 1];
                 let shear = youngs[i - 1] / (2.0 * (1.0 + nu));
-                out.push(Estimate { seconds: rayleigh_time(ri, rho, shear, nu), what: format!("{}, Rayleigh time", contact(i, label_j)) });
+                out.push(Estimate { seconds: rayleigh_time(ri, rho, shear, nu), what: format!("{}, Rayleigh time", contact(i, label_j)), of: of.clone() });
             }
         }
     }
