@@ -97,6 +97,25 @@ const char *property_named_in(const std::string &message)
 
 bool library_announced = false;
 
+/* error->one for a message that must survive: LIGGGHTS' Error::one writes it to the screen
+ * only, unflushed, and aborts, so through a pipe or into a -screen file it is lost, and it
+ * never reaches the log. Write it to both and flush, then let error->one abort with the
+ * screen set aside (it would print the line a second time). */
+void stop_one(LAMMPS_NS::LAMMPS *lmp, const char *file, int line, const std::string &text)
+{
+    const int me = lmp->comm->me;
+    if (lmp->screen) {
+        fprintf(lmp->screen, "ERROR on proc %d: %s (%s:%d)\n", me, text.c_str(), file, line);
+        fflush(lmp->screen);
+    }
+    if (lmp->logfile) {
+        fprintf(lmp->logfile, "ERROR on proc %d: %s (%s:%d)\n", me, text.c_str(), file, line);
+        fflush(lmp->logfile);
+    }
+    lmp->screen = NULL;
+    lmp->error->one(file, line, text.c_str());
+}
+
 } // namespace
 
 void check_library(LAMMPS_NS::LAMMPS *lmp)
@@ -152,7 +171,7 @@ void contact_failed(LAMMPS_NS::LAMMPS *lmp, const char *model, int32_t status, i
     std::ostringstream message;
     message << "eepa (" << model << "): the law refused a contact between types " << itype
             << " and " << jtype << ": " << (detail.empty() ? eepa_status_message(status) : detail.c_str());
-    lmp->error->one(FLERR, message.str().c_str());
+    stop_one(lmp, FLERR, message.str());
 }
 
 void contact_unstable(LAMMPS_NS::LAMMPS *lmp, const char *model, const eepa_prepared &law, int i, int j,
@@ -184,7 +203,7 @@ void contact_unstable(LAMMPS_NS::LAMMPS *lmp, const char *model, const eepa_prep
         else
             message << ": a particle with several stiff contacts can be unstable below the one-contact estimate (reduce the time step), or the contacts are too soft for the loads";
     }
-    lmp->error->one(FLERR, message.str().c_str());
+    stop_one(lmp, FLERR, message.str());
 }
 
 } // namespace EepaShim
