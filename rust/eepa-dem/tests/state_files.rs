@@ -170,7 +170,7 @@ fn fixes() -> String {
          fix integr all nve/sphere\n\
          fix platen all mesh/surface/stress file platen.stl type 2 move 0.0 0.0 0.0045 reference_point 0.0 0.0 0.0045\n\
          fix platenwall all wall/gran model hertz tangential history mesh n_meshes 1 meshes platen\n\
-         fix press all move/mesh mesh platen linear 0.0 0.0 -1.0\n\
+         fix press all move/mesh mesh platen linear 0.0 0.0 -0.7\n\
          thermo_style custom step atoms ke f_platen[3] f_platen[9] f_ins[1]\nthermo 100\nthermo_modify lost ignore norm no format float %.17g\n",
         settings()
     )
