@@ -171,3 +171,154 @@ fn trapped_sphere_is_unstable_below_the_one_contact_estimate() {
     assert!(!r.dump.to_lowercase().contains("nan"));
     println!("trapped 1.1 x: {}", r.stderr.trim());
 }
+
+/// Two spheres of the paper (R 0.5 mm, 4350 kg/m³, law k1 1e3, k2 2.5e4 N/m, kadh `kadh`, no
+/// damping, friction 0.5, tangential history) at (x, y) = (−x0, −y0) and (x0, y0), moving
+/// at ±(v, 0, 0); dump of id x y z vx vy vz omegaz every step.
+fn pair_deck(x0: &str, y0: f64, v: f64, kadh: f64, k2: f64, dt: f64, steps: u32) -> String {
+    format!(
+        "atom_style granular\natom_modify map array\nboundary f f f\nnewton off\ncommunicate single vel yes\nunits si\n\
+         region domain block -0.005 0.005 -0.005 0.005 -0.005 0.005 units box\ncreate_box 1 domain\n\
+         neighbor 0.0002 bin\nneigh_modify delay 0\n\
+         fix p1 all property/global eepaLoadingStiffness peratomtypepair 1 1e3\n\
+         fix p2 all property/global eepaUnloadingStiffness peratomtypepair 1 {k2:e}\n\
+         fix p3 all property/global eepaAdhesionStiffness peratomtypepair 1 {kadh:e}\n\
+         fix p4 all property/global eepaOverlapExponent peratomtypepair 1 1\n\
+         fix p5 all property/global eepaAdhesionExponent peratomtypepair 1 0\n\
+         fix p6 all property/global eepaPullOffForce peratomtypepair 1 0\n\
+         fix p7 all property/global eepaTangentialStiffnessRatio peratomtypepair 1 0.2857142857\n\
+         fix p8 all property/global coefficientRestitution peratomtypepair 1 1\n\
+         fix p9 all property/global coefficientFriction peratomtypepair 1 0.5\n\
+         pair_style gran model eepa tangential history\npair_coeff * *\ntimestep {dt:e}\n\
+         create_atoms 1 single -{x0} {ny:e} 0 units box\ncreate_atoms 1 single {x0} {y0:e} 0 units box\n\
+         set atom 1 diameter 0.001 density 4350 vx {v:e}\nset atom 2 diameter 0.001 density 4350 vx {nv:e}\n\
+         fix integr all nve/sphere\n\
+         dump d all custom 1 dump.txt id x y z vx vy vz omegaz fx\n\
+         dump_modify d format \"%d %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\"\nrun {steps}\n",
+        ny = -y0,
+        nv = -v,
+    )
+}
+
+/// Rows of a pair dump: per step, [id, x, y, z, vx, vy, vz, omegaz, fx] of atoms 1 and 2.
+fn pair_rows(dump: &str) -> Vec<[[f64; 9]; 2]> {
+    let lines: Vec<&str> = dump.lines().collect();
+    let mut rows = Vec::new();
+    for (k, l) in lines.iter().enumerate() {
+        if l.starts_with("ITEM: ATOMS") {
+            let atom = |r: &str| -> [f64; 9] {
+                let v: Vec<f64> = r.split_whitespace().map(|w| w.parse().unwrap()).collect();
+                v.try_into().unwrap()
+            };
+            let (a, b) = (atom(lines[k + 1]), atom(lines[k + 2]));
+            rows.push(if a[0] == 1.0 { [a, b] } else { [b, a] });
+        }
+    }
+    rows
+}
+
+fn run_pair(deck: &str) -> (i32, String, Vec<[[f64; 9]; 2]>) {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("in.pair"), deck).unwrap();
+    let out = Command::cargo_bin("eepa-dem").unwrap().args(["-in", "in.pair", "-log", "none"]).current_dir(dir.path()).output().unwrap();
+    let dump = std::fs::read_to_string(dir.path().join("dump.txt")).unwrap_or_default();
+    let text = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    (out.status.code().unwrap_or(-1), text, pair_rows(&dump))
+}
+
+/// A high-speed impact: ±1 m/s at 0.9 × the pair's stable step 2√(m*/k2), so the overlap
+/// changes by 2.4e-5 m per step, more than a third of the plastic overlap (about 6.5e-5 m).
+/// Expected: no detector stop, no NaN, momentum conserved, and the spheres part with less
+/// relative speed than they came with, more than none (a plastic rebound; the continuous
+/// law's restitution is √(k1/k2) = 0.2).
+#[test]
+fn high_speed_impact_with_steps_comparable_to_the_plastic_overlap_rebounds_plastically() {
+    let m_eff = mass() / 2.0;
+    let dt = 0.9 * 2.0 * (m_eff / 2.5e4).sqrt();
+    let (code, text, rows) = run_pair(&pair_deck("0.00052", 0.0, 1.0, 0.0, 2.5e4, dt, 60));
+    assert_eq!(code, 0, "{text}");
+    let last = rows.last().unwrap();
+    assert!(rows.iter().flatten().flatten().all(|v| v.is_finite()));
+    assert!((last[0][4] + last[1][4]).abs() < 1e-12, "momentum: {} {}", last[0][4], last[1][4]);
+    let peak = rows.iter().map(|r| 1e-3 - (r[1][1] - r[0][1])).fold(0.0, f64::max);
+    let per_step = 2.0 * dt;
+    assert!(per_step > 0.3 * (1.0 - 1.0 / 25.0) * peak, "the step {per_step:e} is not comparable to the plastic overlap of {peak:e}");
+    let e = (last[1][4] - last[0][4]) / 2.0;
+    assert!(1e-3 - (last[1][1] - last[0][1]) < 0.0, "the spheres did not part");
+    assert!(e > 0.0 && e < 1.0, "restitution {e}");
+    println!("impact at 0.9 x: peak overlap {peak:.3e} m, {per_step:.2e} m per step, restitution {e:.3}");
+}
+
+/// A grazing contact: the spheres pass with a closest overlap of 1e-7 m (0.02 % of the radius)
+/// and friction. Expected: finite, they keep moving past each other, and the kinetic energy
+/// (translation and spin) never exceeds the initial.
+#[test]
+fn grazing_contact_neither_creates_energy_nor_stops_the_spheres() {
+    let y0 = 0.5 * (1e-3 - 1e-7);
+    let (code, text, rows) = run_pair(&pair_deck("0.0006", y0, 0.5, 600.0, 2.5e4, 1e-6, 3000));
+    assert_eq!(code, 0, "{text}");
+    let m = mass();
+    let inertia = 0.4 * m * R * R;
+    let ke = |r: &[[f64; 9]; 2]| r.iter().map(|a| 0.5 * m * (a[4] * a[4] + a[5] * a[5] + a[6] * a[6]) + 0.5 * inertia * a[7] * a[7]).sum::<f64>();
+    let k0 = ke(&rows[0]);
+    let touched = rows.iter().any(|r| r[0][8] != 0.0);
+    assert!(touched, "the spheres never touched");
+    for r in &rows {
+        assert!(ke(r) <= k0 * (1.0 + 1e-12), "kinetic energy grew to {} from {k0}", ke(r));
+    }
+    let last = rows.last().unwrap();
+    assert!(last[0][1] > 0.0 && last[1][1] < 0.0 && last[0][4] > 0.4, "the spheres did not pass: {last:?}");
+}
+
+/// Exactly touching spheres at rest (r = R1 + R2 to the last bit) feel nothing; moved one
+/// unit in the last place closer (an overlap of about 1e-19 m) they feel a finite, repulsive
+/// force of about k1 δ. Neither run stops, and nothing is NaN.
+#[test]
+fn zero_and_ulp_overlaps_in_a_deck() {
+    let (code, text, rows) = run_pair(&pair_deck("0.0005", 0.0, 0.0, 600.0, 2.5e4, 1e-6, 20));
+    assert_eq!(code, 0, "{text}");
+    assert!(rows.iter().all(|r| r[0][8] == 0.0 && r[0][1] == -0.0005 && r[1][1] == 0.0005), "touching spheres moved");
+    let closer = f64::from_bits(0.0005f64.to_bits() - 1);
+    let (code, text, rows) = run_pair(&pair_deck(&format!("{closer:e}"), 0.0, 0.0, 600.0, 2.5e4, 1e-6, 20));
+    assert_eq!(code, 0, "{text}");
+    let f = rows[0][0][8];
+    assert!(f < 0.0 && f > -1e-12, "force on atom 1 at an overlap of one ulp: {f:e}");
+    assert!(rows.iter().flatten().flatten().all(|v| v.is_finite()));
+}
+
+/// eepa refuses an unloading stiffness below the loading one before the run, naming the
+/// parameter, the type pair and the rule (LIGGGHTS' own edinburgh hangs on it: see
+/// eepa-liggghts' tests).
+#[test]
+fn unloading_stiffness_below_loading_is_refused_by_name() {
+    let (code, text, _) = run_pair(&pair_deck("0.00052", 0.0, 1.0, 0.0, 500.0, 1e-6, 10));
+    assert_eq!(code, 1, "{text}");
+    for part in ["in.pair:30: run:", "model eepa: type pair 1 1", "unloading_stiffness = 5e2", "k2 >= k1"] {
+        assert!(text.contains(part), "{part}: {text}");
+    }
+}
+
+/// The detector's exact check runs only when the margin is used up: in 3000 quiet steps of
+/// the sphere on the floor (0.5 × the estimate) it runs a few dozen times, not 3000.
+#[test]
+fn the_exact_check_runs_only_when_its_margin_is_used_up() {
+    let dir = tempfile::tempdir().unwrap();
+    for f in ["materials-elastic.in", "in.floor"] {
+        std::fs::copy(decks().join(f), dir.path().join(f)).unwrap();
+    }
+    let g = K * 0.01 * R / mass();
+    let wrapper = format!("variable dt index {:e}\nvariable steps index 3000\nvariable g index {g:e}\ninclude in.floor\n", 0.5 * wall_estimate());
+    std::fs::write(dir.path().join("in.wrapper"), wrapper).unwrap();
+    let mut out = eepa_dem::output::Output::default();
+    out.screen = None;
+    let mut engine = eepa_dem::Engine::new(out);
+    let cwd = std::env::current_dir().unwrap();
+    std::env::set_current_dir(dir.path()).unwrap();
+    let result = eepa_deck::Interpreter::new().run_file("in.wrapper", &mut engine);
+    std::env::set_current_dir(cwd).unwrap();
+    assert!(result.is_ok(), "{:?}", result.err());
+    assert_eq!(engine.step, 3000);
+    let checks = engine.state.stability.checks();
+    assert!((1..=150).contains(&checks), "{checks} exact checks in 3000 steps");
+    println!("{checks} exact checks in 3000 steps");
+}
