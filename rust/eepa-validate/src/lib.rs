@@ -17,6 +17,7 @@ pub mod pipeline;
 pub mod plot;
 pub mod records;
 pub mod report;
+pub mod resume;
 pub mod runner;
 pub mod scale;
 

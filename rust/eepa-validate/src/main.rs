@@ -69,6 +69,11 @@ struct Args {
     /// Do not run anything: analyse the runs already in <OUT>/runs.
     #[arg(long)]
     analyse_only: bool,
+    /// Reuse every stage already done in <OUT>/runs (its run.json, or for runs made before
+    /// that record its complete log and outputs) and run only what is missing: resumes an
+    /// interrupted run, or adds engines or twins to runs made earlier.
+    #[arg(long, conflicts_with = "analyse_only")]
+    resume: bool,
     /// Keep the saved states (*.restart) of the runs.
     #[arg(long)]
     keep_restarts: bool,
@@ -116,6 +121,7 @@ fn main() -> ExitCode {
         cores: args.cores.max(1),
         window: args.window.max(1),
         analyse_only: args.analyse_only,
+        resume: args.resume,
         keep_restarts: args.keep_restarts,
         invocation,
     };

@@ -20,7 +20,8 @@ use crate::engines::{Engine, EngineKind, MissingEngine, Model};
 use crate::packing::{self, Packing};
 use crate::paper::PaperResults;
 use crate::records::{self, FillEnd};
-use crate::runner::{run_all, Job, RunRecord};
+use crate::resume;
+use crate::runner::{self, progress, run_all, Job, RunRecord};
 use crate::scale::Scale;
 
 /// Distance each sphere is moved for a perturbed packing, m.
@@ -94,6 +95,8 @@ pub struct Config {
     /// Smoothing window, recorded points.
     pub window: usize,
     pub analyse_only: bool,
+    /// Reuse every stage already done in OUT/runs; run only what is missing.
+    pub resume: bool,
     pub keep_restarts: bool,
     /// The command line the harness was started with, for the report.
     pub invocation: String,
@@ -304,7 +307,8 @@ fn copy(from: &Path, to: &Path) -> Result<()> {
     Ok(())
 }
 
-/// Runs every stage (unless `analyse_only`), then analyses and compares.
+/// Runs every stage (unless `analyse_only`; with `resume` only those not done), then analyses
+/// and compares.
 pub fn execute(config: Config) -> Result<Outcome> {
     let decks = config.decks();
     if !decks.join("in.consolidate").is_file() {
@@ -315,114 +319,13 @@ pub fn execute(config: Config) -> Result<Outcome> {
     }
     let scale = Scale::read(&decks, &config.scale)?;
     let pipelines = plan(&config)?;
-    let runs_dir = config.runs();
-    let fill_dir = runs_dir.join("fill");
-    let mut runs: Vec<RunRecord> = Vec::new();
+    let fill_dir = config.runs().join("fill");
     let mut problems: Vec<String> = Vec::new();
-    if !config.analyse_only {
-        std::fs::create_dir_all(&runs_dir)
-            .with_context(|| format!("creating {}", runs_dir.display()))?;
-        let fill_engine = Engine::locate(EngineKind::Liggghts, config.model, &config.repo)
-            .or_else(|_| Engine::locate(EngineKind::Dem, config.model, &config.repo))
-            .map_err(|e| anyhow!("no engine for the fill: {e}"))?;
-        let total = 1 + pipelines.len() * (1 + LEVELS_KPA.len());
-        let fill_np = if fill_engine.kind == EngineKind::Liggghts {
-            config.np
-        } else {
-            1
-        };
-        let fill = Job {
-            pipeline: "fill".into(),
-            stage: "fill".into(),
-            engine: fill_engine,
-            np: fill_np,
-            deck: "in.fill".into(),
-            vars: vars(&config, &fill_dir, &[]),
-            dir: fill_dir.clone(),
-            log_name: "log.fill".into(),
-        };
-        let record = run_all(std::slice::from_ref(&fill), &decks, config.cores, 0, total).remove(0);
-        let fill_ok = record.ok();
-        runs.push(record);
-        let packing_path = fill_dir.join("packing.data");
-        if !fill_ok || !packing_path.is_file() {
-            write_runs(&config, &runs)?;
-            bail!("the fill failed: see {}", fill_dir.display());
-        }
-        let packing_text = std::fs::read_to_string(&packing_path)?;
-
-        // Consolidation, every pipeline from the same packing (or its perturbed copy).
-        let mut jobs = Vec::new();
-        for p in &pipelines {
-            let dir = p.dir(&config).join("consolidate");
-            if dir.exists() {
-                std::fs::remove_dir_all(&dir)
-                    .with_context(|| format!("clearing {}", dir.display()))?;
-            }
-            std::fs::create_dir_all(&dir)?;
-            let data = match p.packing_seed {
-                None => packing_text.clone(),
-                Some(seed) => packing::perturb(&packing_text, PERTURBATION_M, seed)?,
-            };
-            std::fs::write(dir.join("packing.data"), data)?;
-            jobs.push(Job {
-                pipeline: p.label.clone(),
-                stage: "consolidate".into(),
-                engine: p.engine.clone(),
-                np: p.np,
-                deck: "in.consolidate".into(),
-                vars: vars(&config, &dir, &[]),
-                dir,
-                log_name: "log.consolidate".into(),
-            });
-        }
-        let done = runs.len();
-        runs.extend(run_all(&jobs, &decks, config.cores, done, total));
-
-        // Unconfined compressions, each from its saved state, in its own folder (a second run
-        // in the consolidation's folder would share its files).
-        let mut jobs = Vec::new();
-        for p in &pipelines {
-            let consolidate = p.dir(&config).join("consolidate");
-            for level in LEVELS_KPA {
-                let dir = p.dir(&config).join(format!("unconfined_{level}"));
-                if dir.exists() {
-                    std::fs::remove_dir_all(&dir)?;
-                }
-                let restart = consolidate.join(format!("level_{level}.restart"));
-                let platen = consolidate.join(format!("level_{level}.platen"));
-                if !restart.is_file() || !platen.is_file() {
-                    problems.push(format!(
-                        "{}: no saved state at {level} kPa ({} missing)",
-                        p.label,
-                        restart.display()
-                    ));
-                    continue;
-                }
-                std::fs::create_dir_all(&dir)?;
-                copy(&restart, &dir.join(format!("level_{level}.restart")))?;
-                copy(&platen, &dir.join(format!("level_{level}.platen")))?;
-                jobs.push(Job {
-                    pipeline: p.label.clone(),
-                    stage: format!("unconfined {level} kPa"),
-                    engine: p.engine.clone(),
-                    np: p.np,
-                    deck: "in.unconfined".into(),
-                    vars: vars(&config, &dir, &[("level", level.to_string())]),
-                    dir,
-                    log_name: format!("log.unconfined_{level}"),
-                });
-            }
-        }
-        let done = runs.len();
-        runs.extend(run_all(&jobs, &decks, config.cores, done, total));
-        write_runs(&config, &runs)?;
-        if !config.keep_restarts {
-            remove_restarts(&runs_dir)?;
-        }
+    let runs = if config.analyse_only {
+        read_runs(&config).unwrap_or_default()
     } else {
-        runs = read_runs(&config).unwrap_or_default();
-    }
+        run_stages(&config, &decks, &pipelines, &mut problems)?
+    };
     for r in runs.iter().filter(|r| !r.ok()) {
         problems.push(format!(
             "{} {}: exit {} ({})",
@@ -511,6 +414,195 @@ pub fn execute(config: Config) -> Result<Outcome> {
     })
 }
 
+/// Runs the fill, the consolidations and the compressions (with `resume`, only those not done
+/// in OUT/runs), writing runs.csv after each stage; returns every stage's record, reused or new.
+fn run_stages(
+    config: &Config,
+    decks: &Path,
+    pipelines: &[Pipeline],
+    problems: &mut Vec<String>,
+) -> Result<Vec<RunRecord>> {
+    let runs_dir = config.runs();
+    let fill_dir = runs_dir.join("fill");
+    std::fs::create_dir_all(&runs_dir)
+        .with_context(|| format!("creating {}", runs_dir.display()))?;
+    let previous = if config.resume {
+        read_runs(config).unwrap_or_default()
+    } else {
+        Vec::new()
+    };
+    let reuse = |job: &Job| {
+        progress(&format!(
+            "reuse {} {} (done in {})",
+            job.pipeline,
+            job.stage,
+            job.dir.display()
+        ));
+        resume::reused_record(&job.dir, &job.pipeline, &job.stage, &previous, || {
+            runner::unrecorded(job, decks)
+        })
+    };
+    let mut runs: Vec<RunRecord> = Vec::new();
+    let fill_engine = Engine::locate(EngineKind::Liggghts, config.model, &config.repo)
+        .or_else(|_| Engine::locate(EngineKind::Dem, config.model, &config.repo))
+        .map_err(|e| anyhow!("no engine for the fill: {e}"))?;
+    let total = 1 + pipelines.len() * (1 + LEVELS_KPA.len());
+    let fill_np = if fill_engine.kind == EngineKind::Liggghts {
+        config.np
+    } else {
+        1
+    };
+    let fill = Job {
+        pipeline: "fill".into(),
+        stage: "fill".into(),
+        engine: fill_engine,
+        np: fill_np,
+        deck: "in.fill".into(),
+        vars: vars(config, &fill_dir, &[]),
+        dir: fill_dir.clone(),
+        log_name: "log.fill".into(),
+    };
+    let record = if config.resume && resume::fill_complete(&fill_dir) {
+        reuse(&fill)
+    } else {
+        run_all(std::slice::from_ref(&fill), decks, config.cores, 0, total).remove(0)
+    };
+    let fill_ok = record.ok();
+    runs.push(record);
+    let packing_path = fill_dir.join("packing.data");
+    if !fill_ok || !packing_path.is_file() {
+        write_runs(config, &runs)?;
+        bail!("the fill failed: see {}", fill_dir.display());
+    }
+    write_runs(config, &runs)?;
+    let packing_text = std::fs::read_to_string(&packing_path)?;
+
+    // What each pipeline still needs: everything, unless resuming.
+    let mut work = Vec::new();
+    for p in pipelines {
+        let dir = p.dir(config).join("consolidate");
+        let data = match p.packing_seed {
+            None => packing_text.clone(),
+            Some(seed) => packing::perturb(&packing_text, PERTURBATION_M, seed)?,
+        };
+        let w = if config.resume {
+            let started_from_it = std::fs::read_to_string(dir.join("packing.data"))
+                .is_ok_and(|on_disk| on_disk == data);
+            resume::work(resume::PipelineState {
+                consolidation: started_from_it && resume::consolidation_complete(&dir),
+                unconfined: LEVELS_KPA.map(|level| {
+                    resume::unconfined_complete(
+                        &p.dir(config).join(format!("unconfined_{level}")),
+                        level,
+                    )
+                }),
+                restarts: LEVELS_KPA
+                    .map(|level| dir.join(format!("level_{level}.restart")).is_file()),
+            })
+        } else {
+            resume::PipelineWork::ALL
+        };
+        work.push((w, data));
+    }
+
+    // Consolidation, every pipeline from the same packing (or its perturbed copy).
+    let mut jobs = Vec::new();
+    let mut reused: Vec<Option<RunRecord>> = Vec::new();
+    for (p, (w, data)) in pipelines.iter().zip(&work) {
+        let dir = p.dir(config).join("consolidate");
+        let job = Job {
+            pipeline: p.label.clone(),
+            stage: "consolidate".into(),
+            engine: p.engine.clone(),
+            np: p.np,
+            deck: "in.consolidate".into(),
+            vars: vars(config, &dir, &[]),
+            dir: dir.clone(),
+            log_name: "log.consolidate".into(),
+        };
+        if !w.consolidation {
+            reused.push(Some(reuse(&job)));
+            continue;
+        }
+        reused.push(None);
+        if dir.exists() {
+            std::fs::remove_dir_all(&dir).with_context(|| format!("clearing {}", dir.display()))?;
+        }
+        std::fs::create_dir_all(&dir)?;
+        std::fs::write(dir.join("packing.data"), data)?;
+        jobs.push(job);
+    }
+    let done = runs.len() + reused.iter().flatten().count();
+    runs.extend(merge(
+        reused,
+        run_all(&jobs, decks, config.cores, done, total),
+    ));
+    write_runs(config, &runs)?;
+
+    // Unconfined compressions, each from its saved state, in its own folder (a second run
+    // in the consolidation's folder would share its files).
+    let mut jobs = Vec::new();
+    let mut reused: Vec<Option<RunRecord>> = Vec::new();
+    for (p, (w, _)) in pipelines.iter().zip(&work) {
+        let consolidate = p.dir(config).join("consolidate");
+        for (i, level) in LEVELS_KPA.into_iter().enumerate() {
+            let dir = p.dir(config).join(format!("unconfined_{level}"));
+            let job = Job {
+                pipeline: p.label.clone(),
+                stage: format!("unconfined {level} kPa"),
+                engine: p.engine.clone(),
+                np: p.np,
+                deck: "in.unconfined".into(),
+                vars: vars(config, &dir, &[("level", level.to_string())]),
+                dir: dir.clone(),
+                log_name: format!("log.unconfined_{level}"),
+            };
+            if !w.unconfined[i] {
+                reused.push(Some(reuse(&job)));
+                continue;
+            }
+            if dir.exists() {
+                std::fs::remove_dir_all(&dir)?;
+            }
+            let restart = consolidate.join(format!("level_{level}.restart"));
+            let platen = consolidate.join(format!("level_{level}.platen"));
+            if !restart.is_file() || !platen.is_file() {
+                problems.push(format!(
+                    "{}: no saved state at {level} kPa ({} missing)",
+                    p.label,
+                    restart.display()
+                ));
+                continue;
+            }
+            std::fs::create_dir_all(&dir)?;
+            copy(&restart, &dir.join(format!("level_{level}.restart")))?;
+            copy(&platen, &dir.join(format!("level_{level}.platen")))?;
+            reused.push(None);
+            jobs.push(job);
+        }
+    }
+    let done = runs.len() + reused.iter().flatten().count();
+    runs.extend(merge(
+        reused,
+        run_all(&jobs, decks, config.cores, done, total),
+    ));
+    write_runs(config, &runs)?;
+    if !config.keep_restarts {
+        remove_restarts(&runs_dir)?;
+    }
+    Ok(runs)
+}
+
+/// The records of one stage in the pipelines' order: each slot's reused record, or the next of
+/// the records of the jobs that ran.
+fn merge(slots: Vec<Option<RunRecord>>, ran: Vec<RunRecord>) -> Vec<RunRecord> {
+    let mut ran = ran.into_iter();
+    slots
+        .into_iter()
+        .filter_map(|slot| slot.or_else(|| ran.next()))
+        .collect()
+}
+
 fn write_runs(config: &Config, runs: &[RunRecord]) -> Result<()> {
     std::fs::create_dir_all(&config.out)?;
     let path = config.out.join("runs.csv");
@@ -583,6 +675,7 @@ mod tests {
             cores: 2,
             window: 10,
             analyse_only: true,
+            resume: false,
             keep_restarts: false,
             invocation: String::new(),
         }

@@ -844,16 +844,31 @@ pub fn summary_markdown(outcome: &Outcome) -> String {
 
     // Runs.
     let _ = writeln!(md, "\n## Runs and wall times\n");
-    let _ = writeln!(md, "| pipeline | stage | np | wall time, s | exit |");
-    let _ = writeln!(md, "|---|---|---|---|---|");
+    let _ = writeln!(md, "| pipeline | stage | np | wall time, s | exit | |");
+    let _ = writeln!(md, "|---|---|---|---|---|---|");
     for r in &outcome.runs {
         let _ = writeln!(
             md,
-            "| {} | {} | {} | {:.1} | {} |",
-            r.pipeline, r.stage, r.np, r.wall_s, r.exit
+            "| {} | {} | {} | {} | {} | {} |",
+            r.pipeline,
+            r.stage,
+            r.np,
+            if r.wall_s.is_finite() {
+                format!("{:.1}", r.wall_s)
+            } else {
+                "–".into()
+            },
+            r.exit,
+            if r.reused { "reused" } else { "" }
         );
     }
-    let total: f64 = outcome.runs.iter().map(|r| r.wall_s).sum();
+    // Runs reused without a record of their wall time count as nothing.
+    let total: f64 = outcome
+        .runs
+        .iter()
+        .map(|r| r.wall_s)
+        .filter(|w| w.is_finite())
+        .sum();
     let _ = writeln!(
         md,
         "\nSum of the runs' wall times: {total:.0} s (up to {} run at once).",

@@ -9,6 +9,7 @@ use std::time::Instant;
 use serde::{Deserialize, Serialize};
 
 use crate::engines::{shell_line, Engine};
+use crate::resume;
 
 /// One deck run.
 #[derive(Debug, Clone)]
@@ -43,6 +44,9 @@ pub struct RunRecord {
     pub wall_s: f64,
     pub exit: String,
     pub command: String,
+    /// Reused from an earlier harness run (`--resume`) rather than run by this one.
+    #[serde(default)]
+    pub reused: bool,
 }
 
 impl RunRecord {
@@ -52,7 +56,7 @@ impl RunRecord {
 }
 
 /// Prints one line per stage on stderr.
-fn progress(line: &str) {
+pub fn progress(line: &str) {
     eprintln!("[eepa-validate] {line}");
 }
 
@@ -62,16 +66,46 @@ fn tail(path: &Path, lines: usize) -> String {
     all[all.len().saturating_sub(lines)..].join("\n")
 }
 
-/// Runs one job to its end.
+/// Runs one job to its end; a successful run leaves its record in its folder (`run.json`), by
+/// which `--resume` knows it finished.
 pub fn run_job(job: &Job, decks: &Path) -> RunRecord {
+    let record = run_engine(job, decks);
+    if record.ok() {
+        if let Err(e) = resume::write_record(&job.dir, &record) {
+            progress(&format!("{}: {e:#}", job.dir.display()));
+        }
+    }
+    record
+}
+
+fn engine_command(job: &Job, decks: &Path) -> std::process::Command {
     let log = job.dir.join(&job.log_name);
     let threads = job.np;
-    let mut cmd = job
-        .engine
-        .command(decks, &job.deck, &job.vars, &log, job.np, threads);
+    job.engine
+        .command(decks, &job.deck, &job.vars, &log, job.np, threads)
+}
+
+/// The record of a job that finished in an earlier harness run and left no record of its own
+/// (no wall time known).
+pub fn unrecorded(job: &Job, decks: &Path) -> RunRecord {
+    RunRecord {
+        pipeline: job.pipeline.clone(),
+        stage: job.stage.clone(),
+        engine: job.engine.description.clone(),
+        np: job.np,
+        wall_s: f64::NAN,
+        exit: "0".into(),
+        command: shell_line(&engine_command(job, decks)),
+        reused: true,
+    }
+}
+
+fn run_engine(job: &Job, decks: &Path) -> RunRecord {
+    let mut cmd = engine_command(job, decks);
     let command = shell_line(&cmd);
     let started = Instant::now();
     let status = std::fs::create_dir_all(&job.dir)
+        .and_then(|_| resume::clear_record(&job.dir).map_err(std::io::Error::other))
         .and_then(|_| std::fs::File::create(job.dir.join("screen.txt")))
         .and_then(|screen| Ok((screen, std::fs::File::create(job.dir.join("stderr.txt"))?)))
         .and_then(|(screen, stderr)| {
@@ -97,6 +131,7 @@ pub fn run_job(job: &Job, decks: &Path) -> RunRecord {
         wall_s,
         exit,
         command,
+        reused: false,
     }
 }
 

@@ -45,6 +45,7 @@ fn analysed(out: &Path) -> Outcome {
         cores: 2,
         window: 10,
         analyse_only: true,
+        resume: false,
         keep_restarts: false,
         invocation: "eepa-validate consolidation --analyse-only".into(),
     };
