@@ -66,14 +66,7 @@ impl LevelResult {
     /// (the paper's DEM samples were ductile too); one the platen never loaded does not.
     pub fn sigma_c_pa(&self) -> Option<f64> {
         match &self.unconfined {
-            Ok(c)
-                if matches!(
-                    c.failure,
-                    FailureState::Failed | FailureState::StoppedAtPeak
-                ) =>
-            {
-                Some(c.sigma_c_pa)
-            }
+            Ok(c) if matches!(c.failure, FailureState::Failed | FailureState::StoppedAtPeak) => Some(c.sigma_c_pa),
             _ => None,
         }
     }
