@@ -868,7 +868,7 @@ pub fn summary_markdown(outcome: &Outcome) -> String {
         .iter()
         .map(|r| r.wall_s)
         .filter(|w| w.is_finite())
-        .sum();
+        .fold(0.0, |sum, w| sum + w);
     let _ = writeln!(
         md,
         "\nSum of the runs' wall times: {total:.0} s (up to {} run at once).",
