@@ -5,7 +5,8 @@
 //! The modules follow the data flow: `engines` and `runner` run the decks, `records` and
 //! `packing` read what they wrote, `curves` and `analysis` turn records into the test's
 //! quantities, `compare` measures the floor and the differences, `paper` holds the paper's
-//! numbers, `report` and `plot` write the report; `pipeline` strings it all together.
+//! numbers, `report` and `plot` write the report; `pipeline` strings it all together; `study` sweeps it over time steps and
+//! settings (speed against error).
 
 pub mod analysis;
 pub mod compare;
@@ -19,6 +20,7 @@ pub mod records;
 pub mod report;
 pub mod runner;
 pub mod scale;
+pub mod study;
 
 use std::path::{Path, PathBuf};
 

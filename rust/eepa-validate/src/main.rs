@@ -8,6 +8,8 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod study_cli;
+
 use eepa_validate::engines::{EngineKind, Model};
 use eepa_validate::pipeline::{execute, Config, EngineSpec, NoiseMethod};
 use eepa_validate::{compare, find_repo, report};
@@ -28,6 +30,9 @@ enum Command {
     /// Fill once, then consolidation and four unconfined compressions in each engine and in the
     /// noise-floor twins; compare, plot and summarise.
     Consolidation(Args),
+    /// Speed against error: the consolidation test over a sweep of time steps and of the
+    /// settings that trade accuracy for speed, in each engine.
+    Study(study_cli::StudyArgs),
 }
 
 #[derive(clap::Args)]
@@ -82,7 +87,10 @@ struct Args {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    let Command::Consolidation(args) = cli.command;
+    let args = match cli.command {
+        Command::Consolidation(args) => args,
+        Command::Study(args) => return study_cli::main(args),
+    };
     let repo = match args.repo {
         Some(r) => r,
         None => find_repo(&std::env::current_dir().unwrap_or_else(|_| PathBuf::from("."))),
