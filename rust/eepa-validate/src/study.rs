@@ -52,6 +52,8 @@ pub const PAPER_DT_S: f64 = 1e-6;
 pub const TWIN_SEED: u64 = 1001;
 /// The `paper` variant: the decks' defaults.
 pub const PAPER: &str = "paper";
+/// A point's stage records while it runs (renamed to stages.csv when it is complete).
+const PARTIAL_STAGES: &str = "stages.partial.csv";
 /// The noise-floor twin: the paper variant from the packing moved by 1e-12 m.
 pub const TWIN: &str = "twin";
 
@@ -362,6 +364,14 @@ fn stress_at(point: &Path, time_s: f64) -> Option<f64> {
         .map(|r| r.stress_pa)
 }
 
+/// The first warning of a log about the time step.
+pub fn timestep_warning(log: &str) -> Option<String> {
+    log.lines()
+        .map(str::trim)
+        .find(|l| l.starts_with("WARNING") && l.to_ascii_lowercase().contains("timestep"))
+        .map(str::to_owned)
+}
+
 /// The first line of `text` that reports an error (LIGGGHTS' `ERROR: ...`, eepa-dem's messages).
 pub fn first_error_line(text: &str) -> Option<String> {
     text.lines()
@@ -551,6 +561,9 @@ pub struct PointResult {
     pub analysis: Option<Analysis>,
     /// Against the engine's reference (None for the reference's own failures).
     pub errors: Option<Errors>,
+    /// The engine's own warning on the step, if it gave one (eepa-dem names the contact whose
+    /// estimate the step exceeds).
+    pub timestep_warning: Option<String>,
 }
 
 impl PointResult {
@@ -583,8 +596,20 @@ pub fn point_dir(runs: &Path, engine: EngineKind, variant: &str, dt_s: f64) -> P
         .join(format!("dt_{}us", dt_us(dt_s)))
 }
 
-/// Reads and judges every planned point of `variants` in `engines`, then computes each one's
-/// errors against its engine's reference.
+/// The steps of the `dt_<D>us` folders in `dir`, s.
+pub fn recorded_dts(dir: &Path) -> Vec<f64> {
+    let Ok(entries) = std::fs::read_dir(dir) else { return Vec::new() };
+    entries
+        .filter_map(|e| {
+            let name = e.ok()?.file_name().into_string().ok()?;
+            let us: f64 = name.strip_prefix("dt_")?.strip_suffix("us")?.parse().ok()?;
+            (us.is_finite() && us > 0.0).then_some(us * 1e-6)
+        })
+        .collect()
+}
+
+/// Reads and judges every planned or recorded point of `variants` in `engines`, then computes
+/// each one's errors against its engine's reference.
 pub fn collect(
     runs: &Path,
     engines: &[EngineKind],
@@ -595,7 +620,11 @@ pub fn collect(
     let mut points = Vec::new();
     for &engine in engines {
         for v in variants {
-            for &dt in &v.dts {
+            // The planned steps and any recorded by an earlier study into the same folder.
+            let mut dts = v.dts.clone();
+            dts.extend(recorded_dts(&runs.join(engine.name()).join(&v.name)));
+            sort_dedup(&mut dts);
+            for &dt in &dts {
                 let dir = point_dir(runs, engine, &v.name, dt);
                 let stages = read_stages(&dir.join("stages.csv")).unwrap_or_default();
                 let status = if stages.is_empty() {
@@ -622,6 +651,7 @@ pub fn collect(
                     stages,
                     analysis,
                     errors: None,
+                    timestep_warning: timestep_warning(&read_or_empty(&dir.join("consolidate").join("log.consolidate"))),
                 });
             }
         }
@@ -669,6 +699,8 @@ pub struct StabilityLimit {
     pub largest_stable_dt_s: Option<f64>,
     /// The smallest unstable step, its failing stage and how it failed.
     pub first_unstable: Option<(f64, String, String)>,
+    /// The engine's warning on the step at the largest stable step, if any.
+    pub warning: Option<String>,
 }
 
 pub fn stability_limits(points: &[PointResult]) -> Vec<StabilityLimit> {
@@ -698,11 +730,17 @@ pub fn stability_limits(points: &[PointResult]) -> Vec<StabilityLimit> {
                     _ => None,
                 })
                 .min_by(|a, b| a.0.total_cmp(&b.0));
+            let warning = of
+                .iter()
+                .filter(|p| p.stable())
+                .max_by(|a, b| a.dt_s.total_cmp(&b.dt_s))
+                .and_then(|p| p.timestep_warning.clone());
             StabilityLimit {
                 engine,
                 variant,
                 largest_stable_dt_s,
                 first_unstable,
+                warning,
             }
         })
         .collect()
@@ -1019,7 +1057,7 @@ fn run_point(ctx: &RunContext, sweep: &Sweep, dt_s: f64) -> Result<Status> {
         Some(spheres),
     );
     stages.push(record);
-    write_stages(&dir.join("stages.csv"), &stages)?;
+    write_stages(&dir.join(PARTIAL_STAGES), &stages)?;
     let mut status = assess(&dir, &stages, spheres, dt_s);
     if matches!(status, Status::Unstable { .. }) && !stages.last().is_some_and(|s| s.ok()) {
         // stays unstable
@@ -1051,7 +1089,7 @@ fn run_point(ctx: &RunContext, sweep: &Sweep, dt_s: f64) -> Result<Status> {
                 Some(spheres - unconfined_loss_allowed(spheres)),
             );
             stages.push(r);
-            write_stages(&dir.join("stages.csv"), &stages)?;
+            write_stages(&dir.join(PARTIAL_STAGES), &stages)?;
             status = assess(&dir, &stages, spheres, dt_s);
             let _ = std::fs::remove_file(udir.join(format!("level_{level}.restart")));
             if let Status::Unstable { stage: s, .. } = &status {
@@ -1065,6 +1103,9 @@ fn run_point(ctx: &RunContext, sweep: &Sweep, dt_s: f64) -> Result<Status> {
         let _ = std::fs::remove_file(consolidate.join(format!("level_{level}.restart")));
     }
     let _ = std::fs::remove_file(consolidate.join("packing.data"));
+    // Complete: only now does the point count as recorded (an interrupted study leaves
+    // stages.partial.csv, which --resume runs again).
+    std::fs::rename(dir.join(PARTIAL_STAGES), dir.join("stages.csv"))?;
     status = assess(&dir, &stages, spheres, dt_s);
     progress(&format!(
         "{label}: {} in {:.0} s (CPU {:.0} s){}",
@@ -1417,8 +1458,8 @@ pub fn markdown(o: &StudyOutcome) -> String {
 
     let _ = writeln!(s, "## Largest stable step, measured\n");
     let _ = writeln!(s, "The largest step of each sweep that ran every stage without failing, and how the next one failed (stage, and the engine's message or the spheres lost).\n");
-    let _ = writeln!(s, "| engine | variant | largest stable dt (us) | first unstable dt (us) | failed stage | how |");
-    let _ = writeln!(s, "|---|---|---|---|---|---|");
+    let _ = writeln!(s, "| engine | variant | largest stable dt (us) | first unstable dt (us) | failed stage | how | the engine's own warning at the largest stable step |");
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|");
     let limits = stability_limits(&o.points);
     for l in &limits {
         let (dt, stage, how) = match &l.first_unstable {
@@ -1427,13 +1468,14 @@ pub fn markdown(o: &StudyOutcome) -> String {
         };
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {} |",
             l.engine.name(),
             l.variant,
             l.largest_stable_dt_s.map(dt_us).unwrap_or("none".into()),
             dt,
             stage,
-            how
+            how,
+            l.warning.as_deref().unwrap_or("none").replace('|', "/")
         );
     }
     let _ = writeln!(s);

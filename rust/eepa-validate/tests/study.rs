@@ -300,3 +300,36 @@ fn study_command_reports_recorded_points() {
     assert_eq!(run.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&run.stderr).contains("never use ${skin}"), "{}", String::from_utf8_lossy(&run.stderr));
 }
+
+/// One real point: the fill and the CI-scale test at dt 4 us in the mini-solver (about 20 s of
+/// CPU). The point is its own reference, so every error is exactly zero; the step reaches the
+/// decks through -var with the schedule scaled to it.
+#[test]
+fn study_smoke_run_of_the_mini_solver_at_one_step() {
+    let repo = eepa_validate::compiled_repo();
+    if let Err(missing) = eepa_validate::engines::Engine::locate(EngineKind::Dem, Model::Eepa, &repo) {
+        panic!("{missing}");
+    }
+    let out = tempfile::tempdir().unwrap();
+    let run = Command::new(env!("CARGO_BIN_EXE_eepa-validate"))
+        .args(["study", "--scale", "ci", "--engines", "dem", "--dt", "4", "--no-twin", "--out"])
+        .arg(out.path())
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let rows: Vec<StudyRow> = csv::Reader::from_path(out.path().join("study.csv"))
+        .unwrap()
+        .deserialize()
+        .map(|r| r.unwrap())
+        .collect();
+    assert_eq!(rows.len(), 1);
+    let row = &rows[0];
+    assert_eq!((row.engine.as_str(), row.variant.as_str(), row.dt_us), ("dem", "paper", 4.0));
+    assert_eq!(row.status, "stable", "{}", row.failure);
+    assert!(row.cpu_s > 0.0 && row.wall_s > 0.0);
+    assert!(row.sigma_c_80_pa.unwrap() > 0.0);
+    assert_eq!((row.err_sigma_c_max, row.err_confined_curve), (Some(0.0), Some(0.0)));
+    let stages = std::fs::read_to_string(out.path().join("runs/dem/paper/dt_4us/stages.csv")).unwrap();
+    assert_eq!(stages.lines().count(), 1 + 5, "{stages}");
+    assert!(stages.contains("-var dt 4e-6 -var chunk 250 -var recevery 125"), "{stages}");
+}
