@@ -54,6 +54,8 @@ pub const TWIN_SEED: u64 = 1001;
 pub const PAPER: &str = "paper";
 /// A point's stage records while it runs (renamed to stages.csv when it is complete).
 const PARTIAL_STAGES: &str = "stages.partial.csv";
+/// The fill-only points' folder name.
+pub const FILL_ONLY: &str = "fill-alone";
 /// The noise-floor twin: the paper variant from the packing moved by 1e-12 m.
 pub const TWIN: &str = "twin";
 
@@ -142,6 +144,8 @@ pub struct StudyConfig {
     pub rolling: Vec<String>,
     /// Steps of the knob variants, s.
     pub vary_dts: Vec<f64>,
+    /// Steps at which the fill alone is run (its own stability limit), s.
+    pub fill_dts: Vec<f64>,
     /// Noise-floor twins (0 or 1) at the scale's own step.
     pub twin: bool,
     pub out: PathBuf,
@@ -1144,6 +1148,116 @@ fn run_sweep(ctx: &RunContext, sweep: &Sweep) -> Result<()> {
     Ok(())
 }
 
+/// The folder of a fill-only point.
+pub fn fill_point_dir(runs: &Path, engine: EngineKind, dt_s: f64) -> PathBuf {
+    runs.join(engine.name()).join(FILL_ONLY).join(format!("dt_{}us", dt_us(dt_s)))
+}
+
+/// The first thermo row of a fill whose sphere count is below the largest before it (spheres
+/// only enter during the rain; any that leave the box were thrown out).
+pub fn fill_loss(log: &str) -> Option<(f64, f64, f64)> {
+    let mut most: f64 = 0.0;
+    for (step, atoms) in thermo_atoms(log) {
+        if !atoms.is_finite() || atoms < most {
+            return Some((step, atoms, most));
+        }
+        most = most.max(atoms);
+    }
+    None
+}
+
+/// One fill-only point: in.fill at `dt_s`.
+#[derive(Debug, Clone)]
+pub struct FillPoint {
+    pub engine: EngineKind,
+    pub dt_s: f64,
+    pub status: Status,
+    pub cpu_s: f64,
+    /// As-filled bulk density of its packing, kg/m^3.
+    pub density_kgm3: Option<f64>,
+}
+
+/// Judges a fill-only point from its record and log.
+pub fn assess_fill(dir: &Path, record: &StageRecord, dt_s: f64, spheres: usize) -> Status {
+    let log = read_or_empty(&dir.join("log.fill"));
+    if let Some((step, atoms, most)) = fill_loss(&log) {
+        return Status::Unstable {
+            stage: "fill".into(),
+            how: format!("spheres left the box from step {step:.0} (t = {:.4} s): {atoms} after {most}", step * dt_s),
+        };
+    }
+    if !record.ok() {
+        let message = first_error_line(&log)
+            .or_else(|| first_error_line(&read_or_empty(&dir.join("stderr.txt"))))
+            .unwrap_or_default();
+        return Status::Unstable { stage: "fill".into(), how: format!("exit {}: {message}", record.exit) };
+    }
+    match Packing::read(&dir.join("packing.data")) {
+        Ok(p) if p.spheres.len() == spheres => Status::Stable,
+        Ok(p) => Status::Unstable { stage: "fill".into(), how: format!("{} of {spheres} spheres in the packing", p.spheres.len()) },
+        Err(e) => Status::Unstable { stage: "fill".into(), how: format!("no packing: {e:#}") },
+    }
+}
+
+/// Runs in.fill at every step of `dts` (ascending; larger steps skipped after an unstable one).
+fn run_fill_sweep(ctx: &RunContext, engine: &Engine, dts: &[f64]) -> Result<()> {
+    let spheres = Packing::parse(ctx.packing_text)?.spheres.len();
+    let mut failed = false;
+    for &dt in dts {
+        let dir = fill_point_dir(&ctx.config.runs(), engine.kind, dt);
+        if ctx.config.resume && dir.join("stages.csv").is_file() {
+            if let Some(r) = read_stages(&dir.join("stages.csv"))?.first() {
+                failed |= assess_fill(&dir, r, dt, spheres) != Status::Stable;
+            }
+            continue;
+        }
+        if dir.exists() {
+            std::fs::remove_dir_all(&dir)?;
+        }
+        std::fs::create_dir_all(&dir)?;
+        if failed {
+            std::fs::write(dir.join("skipped.txt"), "not run: a smaller step of this sweep was unstable\n")?;
+            continue;
+        }
+        let mut vars = vec![
+            ("scale".to_string(), ctx.config.scale.clone()),
+            ("model".to_string(), ctx.config.model.name().to_string()),
+            ("out".to_string(), dir.display().to_string()),
+        ];
+        vars.extend(time_vars(ctx.scale, dt)?);
+        let timeout = Duration::from_secs_f64(ctx.config.timeout_s * ctx.scale_dt_s / dt);
+        let r = run_stage(engine, &ctx.decks, "in.fill", &vars, &dir, "log.fill", "fill", timeout, None);
+        write_stages(&dir.join("stages.csv"), std::slice::from_ref(&r))?;
+        let status = assess_fill(&dir, &r, dt, spheres);
+        progress(&format!("{} fill alone dt {} us: {} (CPU {:.0} s){}", engine.kind.name(), dt_us(dt), status.label(), r.cpu_s, match &status { Status::Stable => String::new(), s => format!(" — {}", s.detail()) }));
+        failed |= status != Status::Stable;
+    }
+    Ok(())
+}
+
+/// Reads the fill-only points of `engines`.
+pub fn collect_fills(runs: &Path, engines: &[EngineKind], spheres: usize, mould_area_m2: f64) -> Vec<FillPoint> {
+    let mut out = Vec::new();
+    for &engine in engines {
+        let mut dts = recorded_dts(&runs.join(engine.name()).join(FILL_ONLY));
+        sort_dedup(&mut dts);
+        for dt in dts {
+            let dir = fill_point_dir(runs, engine, dt);
+            let record = read_stages(&dir.join("stages.csv")).ok().and_then(|r| r.into_iter().next());
+            let (status, cpu_s) = match &record {
+                Some(r) => (assess_fill(&dir, r, dt, spheres), r.cpu_s),
+                None => match std::fs::read_to_string(dir.join("skipped.txt")) {
+                    Ok(why) => (Status::Skipped { why: why.trim().to_owned() }, 0.0),
+                    Err(_) => (Status::Missing, 0.0),
+                },
+            };
+            let density_kgm3 = Packing::read(&dir.join("packing.data")).ok().map(|p| p.bulk_density_kgm3(mould_area_m2));
+            out.push(FillPoint { engine, dt_s: dt, status, cpu_s, density_kgm3 });
+        }
+    }
+    out
+}
+
 /// Checks that the decks take every variable the study sets (a knob without a hook would be
 /// silently ignored by the engines).
 fn check_hooks(decks: &Path, model: Model, variants: &[Variant]) -> Result<()> {
@@ -1176,6 +1290,9 @@ pub struct StudyOutcome {
     pub fill_cpu_s: Option<f64>,
     pub spheres: usize,
     pub points: Vec<PointResult>,
+    pub fills: Vec<FillPoint>,
+    /// As-filled bulk density of the shared packing, kg/m^3.
+    pub fill_density_kgm3: Option<f64>,
 }
 
 /// Runs the study (unless `analyse_only`) and collects its points.
@@ -1253,6 +1370,13 @@ pub fn execute(config: StudyConfig) -> Result<StudyOutcome> {
             packing_text: &packing_text,
             scale_dt_s,
         };
+        let mut fill_dts = config.fill_dts.clone();
+        sort_dedup(&mut fill_dts);
+        if !fill_dts.is_empty() {
+            for engine in &engines {
+                run_fill_sweep(&ctx, engine, &fill_dts)?;
+            }
+        }
         let sweeps: Vec<Sweep> = engines
             .iter()
             .flat_map(|engine| variants.iter().map(move |variant| Sweep { engine, variant }))
@@ -1283,7 +1407,12 @@ pub fn execute(config: StudyConfig) -> Result<StudyOutcome> {
         .map(|p| p.spheres.len())
         .with_context(|| "the shared packing (run without --analyse-only first)")?;
     let points = collect(&runs, &config.engines, &variants, spheres, config.window);
+    let area = scale.mould_area_m2()?;
+    let fills = collect_fills(&runs, &config.engines, spheres, area);
+    let fill_density_kgm3 = Packing::read(&packing_path).ok().map(|p| p.bulk_density_kgm3(area));
     Ok(StudyOutcome {
+        fills,
+        fill_density_kgm3,
         config,
         scale,
         variants,
@@ -1479,6 +1608,19 @@ pub fn markdown(o: &StudyOutcome) -> String {
         );
     }
     let _ = writeln!(s);
+    if !o.fills.is_empty() {
+        let _ = writeln!(s, "The fill alone (in.fill at the step, the decks' other defaults; the shared packing was filled at the scale's own step, as-filled bulk density {} kg/m³):\n", o.fill_density_kgm3.map(|d| format!("{d:.0}")).unwrap_or("–".into()));
+        let _ = writeln!(s, "| engine | dt (us) | status | CPU (s) | as-filled bulk density (kg/m³) |");
+        let _ = writeln!(s, "|---|---|---|---|---|");
+        for f in &o.fills {
+            let status = match &f.status {
+                Status::Stable => "stable".to_string(),
+                other => format!("{}: {}", other.label(), other.detail().replace('|', "/")),
+            };
+            let _ = writeln!(s, "| {} | {} | {} | {} | {} |", f.engine.name(), dt_us(f.dt_s), status, secs(f.cpu_s), f.density_kgm3.map(|d| format!("{d:.0}")).unwrap_or("–".into()));
+        }
+        let _ = writeln!(s);
+    }
     let moduli: Vec<f64> = std::iter::once(2.6e10)
         .chain(c.wall_moduli.iter().filter_map(|m| m.parse().ok()))
         .collect();

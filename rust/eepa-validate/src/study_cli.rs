@@ -37,6 +37,10 @@ pub struct StudyArgs {
     /// Time steps of the varied settings, in 1e-6 s.
     #[arg(long, default_value = "2,4,8,16", value_parser = parse_steps)]
     vary_dt: Steps,
+    /// Time steps at which the fill alone is also run (its stability limit), in 1e-6 s; "" for
+    /// none.
+    #[arg(long, default_value = "2,4,8,16", value_parser = parse_steps)]
+    fill_dt: Steps,
     /// Neighbour skins of --vary skin, m (the decks' default: 2e-4).
     #[arg(long, value_delimiter = ',', default_value = "1e-4,4e-4")]
     skins: Vec<String>,
@@ -122,6 +126,7 @@ pub fn main(args: StudyArgs) -> ExitCode {
         wall_moduli: args.wall_e,
         rolling: args.rolling,
         vary_dts: args.vary_dt.0,
+        fill_dts: args.fill_dt.0,
         twin: !args.no_twin,
         out,
         cores: args.cores.max(1),

@@ -103,6 +103,7 @@ fn config(out: &Path) -> StudyConfig {
         wall_moduli: vec![],
         rolling: vec!["off".into()],
         vary_dts: vec![2e-6],
+        fill_dts: vec![],
         twin: true,
         out: out.to_path_buf(),
         cores: 1,
@@ -312,7 +313,7 @@ fn study_smoke_run_of_the_mini_solver_at_one_step() {
     }
     let out = tempfile::tempdir().unwrap();
     let run = Command::new(env!("CARGO_BIN_EXE_eepa-validate"))
-        .args(["study", "--scale", "ci", "--engines", "dem", "--dt", "4", "--no-twin", "--out"])
+        .args(["study", "--scale", "ci", "--engines", "dem", "--dt", "4", "--no-twin", "--fill-dt", "", "--out"])
         .arg(out.path())
         .output()
         .unwrap();
