@@ -1559,8 +1559,8 @@ pub fn markdown(o: &StudyOutcome) -> String {
                 pct(f.unconfined_curves)
             );
         }
-        let _ = writeln!(s, "| variant | dt (us) | status | CPU (s) | wall (s) | sigma_c error 20/40/60/80 kPa | max | bulk density | confined curve | unconfined curves |");
-        let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|");
+        let _ = writeln!(s, "| variant | dt (us) | status | CPU (s) | wall (s) | sigma_c 20/40/60/80 kPa (kPa) | bulk density at 80 kPa (kg/m³) | sigma_c error 20/40/60/80 kPa | max | bulk density | confined curve | unconfined curves |");
+        let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|---|");
         for p in o.points.iter().filter(|p| p.engine == kind) {
             let e = p.errors.clone().unwrap_or_default();
             let status = match &p.status {
@@ -1569,12 +1569,25 @@ pub fn markdown(o: &StudyOutcome) -> String {
             };
             let _ = writeln!(
                 s,
-                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
                 p.variant,
                 dt_us(p.dt_s),
                 status,
                 if p.stages.is_empty() { "–".into() } else { secs(p.cpu_s()) },
                 if p.stages.is_empty() { "–".into() } else { secs(p.wall_s()) },
+                if p.stable() {
+                    LEVELS_KPA
+                        .iter()
+                        .map(|&l| p.sigma_c_pa(l).map(|x| format!("{:.2}", x / 1000.0)).unwrap_or("–".into()))
+                        .collect::<Vec<_>>()
+                        .join(" / ")
+                } else {
+                    "–".into()
+                },
+                match (p.stable(), p.density_kgm3(80)) {
+                    (true, Some(d)) => format!("{d:.0}"),
+                    _ => "–".into(),
+                },
                 if e.sigma_c.is_empty() { "–".into() } else { e.sigma_c.iter().map(|x| signed_pct(*x)).collect::<Vec<_>>().join(", ") },
                 pct(e.sigma_c_max),
                 pct(e.bulk_density),
@@ -1630,6 +1643,7 @@ pub fn markdown(o: &StudyOutcome) -> String {
     }
     let _ = writeln!(s);
     let _ = writeln!(s, "{}", limiting_contact(&limits));
+    let _ = writeln!(s, "*Stable* means only that nothing blew up (no failed stage, no sphere lost): a stable run at a step near its limit can still be far from the converged result (see its errors above).\n");
 
     let _ = writeln!(s, "## Recommendation (sigma_c within {:.0} % of the reference at every level)\n", 100.0 * c.tolerance);
     for engine in &o.engines {
@@ -1649,9 +1663,30 @@ pub fn markdown(o: &StudyOutcome) -> String {
                 r.largest_paper_dt_s.map(|d| format!("{} us", dt_us(d))).unwrap_or("none".into()),
                 cheapest.map(|p| format!("{} (CPU {} s, sigma_c max error {})", point_name(p), secs(p.cpu_s()), pct(p.errors.as_ref().and_then(|e| e.sigma_c_max)))).unwrap_or("none".into()),
                 r.paper_cpu_s.map(|c| format!("; the paper's set-up (dt 1 us) takes {} s", secs(c))).unwrap_or_default(),
-                r.speedup.map(|x| format!(": {x:.1}× faster")).unwrap_or_default(),
+                r.speedup
+                    .map(|x| if x >= 1.0 { format!(": {x:.2}× faster") } else { format!(": {:.2}× slower (the reference is finer than the paper's step)", 1.0 / x) })
+                    .unwrap_or_default(),
             );
         }
+    }
+    for engine in &o.engines {
+        let kind = engine.kind;
+        let floor = noise_floor(&o.points, kind).and_then(|(_, f)| f.bulk_density);
+        let tol = floor.unwrap_or(0.0).max(c.tolerance);
+        let best = o
+            .points
+            .iter()
+            .filter(|p| p.engine == kind && p.variant != TWIN && p.stable())
+            .filter(|p| p.errors.as_ref().and_then(|e| e.bulk_density).is_some_and(|d| d <= tol))
+            .min_by(|a, b| a.cpu_s().total_cmp(&b.cpu_s()));
+        let _ = writeln!(
+            s,
+            "- **{}**, bulk density instead (RMS error within {:.2} %, the larger of the tolerance and its noise floor {}): cheapest {}.",
+            kind.name(),
+            100.0 * tol,
+            pct(floor),
+            best.map(|p| format!("{} (CPU {} s, error {})", point_name(p), secs(p.cpu_s()), pct(p.errors.as_ref().and_then(|e| e.bulk_density)))).unwrap_or("none".into())
+        );
     }
     let _ = writeln!(s);
     if let Some(f) = o.engines.iter().find_map(|e| noise_floor(&o.points, e.kind).and_then(|(_, f)| f.sigma_c_max)) {
