@@ -4,6 +4,7 @@
 //!
 //! ```text
 //! cargo run --release -p eepa-dem --example bench_dense -- [--settle N] [--steps M] [--repeat K] [--model edinburgh|eepa]
+//! cargo run --release -p eepa-dem --example bench_dense -- --features [--repeat K] [--steps M]
 //! ```
 //!
 //! 1. A loose random fill in a 6.5 mm cylinder settles under gravity for N steps (eepa-dem).
@@ -16,6 +17,14 @@
 //! the ratios of the medians. `--model eepa` runs the project's law instead (`model eepa
 //! tangential history rolling_friction edem`, the paper's decks' choice; LIGGGHTS through
 //! target/release/liggghts-eepa, built by `cargo build --release -p eepa-liggghts`).
+//!
+//! `--features` answers "does a feature the deck does not enable cost anything?": the eepa
+//! deck with a mesh platen resting on the packing (`full`: adhesion, tangential history, edem
+//! rolling friction, Hertz mesh wall), then the same deck with one feature switched off at a
+//! time, then all of them off, each run in eepa-dem (1 thread) and LIGGGHTS + eepa (1 core) in
+//! interleaved rounds. Prints a markdown table of medians and of each variant's time relative
+//! to `full`. A feature whose code still ran when it is off would show as a variant no faster
+//! than `full`.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -56,6 +65,65 @@ pair_style gran model edinburgh/stiffness tangential history rolling_friction cd
 pair_coeff * *
 fix base all wall/gran model hertz tangential history primitive type 2 zplane 0.0
 fix tube all wall/gran model hertz tangential history primitive type 2 zcylinder 0.0065 0 0
+";
+
+/// One `--features` variant: what the deck switches off.
+struct Variant {
+    name: &'static str,
+    rolling: bool,
+    tangential: bool,
+    adhesion: bool,
+    mesh: bool,
+}
+
+const VARIANTS: [Variant; 6] = [
+    Variant { name: "full (adhesion, tangential history, edem rolling, mesh platen)", rolling: true, tangential: true, adhesion: true, mesh: true },
+    Variant { name: "rolling friction off", rolling: false, tangential: true, adhesion: true, mesh: true },
+    Variant { name: "tangential off", rolling: true, tangential: false, adhesion: true, mesh: true },
+    Variant { name: "no adhesion (kadh = 0)", rolling: true, tangential: true, adhesion: false, mesh: true },
+    Variant { name: "no mesh walls", rolling: true, tangential: true, adhesion: true, mesh: false },
+    Variant { name: "all four off", rolling: false, tangential: false, adhesion: false, mesh: false },
+];
+
+/// The eepa materials and models with `v`'s features switched off; a mesh platen resting on
+/// the packing's top at `top` (m) when `v.mesh`.
+fn variant_materials(v: &Variant, top: f64) -> String {
+    let mut m = MATERIALS_EEPA.to_string();
+    if !v.rolling {
+        m = m.replace("rolling_friction edem", "rolling_friction off");
+    }
+    if !v.tangential {
+        m = m.replace("model eepa tangential history", "model eepa tangential off");
+    }
+    if !v.adhesion {
+        m = m.replace("eepaAdhesionStiffness peratomtypepair 2 600 600 600 600", "eepaAdhesionStiffness peratomtypepair 2 0 0 0 0");
+    }
+    if v.mesh {
+        m.push_str(&format!(
+            "fix platen all mesh/surface/stress file platen.stl type 2 move 0.0 0.0 {top:.9e}
+             fix platenwall all wall/gran model hertz tangential history mesh n_meshes 1 meshes platen
+"
+        ));
+    }
+    m
+}
+
+const PLATEN_STL: &str = "solid platen
+  facet normal 0 0 1
+    outer loop
+      vertex -0.01 -0.01 0
+      vertex  0.01 -0.01 0
+      vertex  0.01  0.01 0
+    endloop
+  endfacet
+  facet normal 0 0 1
+    outer loop
+      vertex -0.01 -0.01 0
+      vertex  0.01  0.01 0
+      vertex -0.01  0.01 0
+    endloop
+  endfacet
+endsolid platen
 ";
 
 fn head(top: f64, materials: &str) -> String {
@@ -108,7 +176,7 @@ fn fill_deck(settle: u32, dump: &str) -> String {
 
 /// The bench deck: the settled positions, then a warm-up run and the measured run.
 fn bench_deck(positions: &[[f64; 3]], steps: u32, materials: &str) -> String {
-    let top = positions.iter().map(|p| p[2]).fold(0.0, f64::max) + 2e-3;
+    let top = box_top(positions);
     let mut s = head(top, materials);
     for p in positions {
         s.push_str(&format!("create_atoms 1 single {:.12e} {:.12e} {:.12e} units box\n", p[0], p[1], p[2]));
@@ -116,6 +184,67 @@ fn bench_deck(positions: &[[f64; 3]], steps: u32, materials: &str) -> String {
     s.push_str(tail());
     s.push_str(&format!("run 1000\nrun {steps}\n"));
     s
+}
+
+fn box_top(positions: &[[f64; 3]]) -> f64 {
+    positions.iter().map(|p| p[2]).fold(0.0, f64::max) + 2e-3
+}
+
+fn median(t: &mut [f64]) -> f64 {
+    t.sort_by(f64::total_cmp);
+    if t.len() % 2 == 1 {
+        t[t.len() / 2]
+    } else {
+        0.5 * (t[t.len() / 2 - 1] + t[t.len() / 2])
+    }
+}
+
+/// Runs `cmd` in `dir` and returns the loop time its log `log` reports.
+fn timed(cmd: &mut Command, dir: &Path, log: &str, name: &str) -> f64 {
+    let ok = cmd.current_dir(dir).output().unwrap().status.success();
+    assert!(ok, "{name} failed, see {}", dir.join(log).display());
+    loop_time(&dir.join(log)).expect("a Loop time line")
+}
+
+/// `--features`: every variant in both engines, interleaved, and the table.
+fn features(dir: &Path, dem: &Path, launcher: &Path, positions: &[[f64; 3]], steps: u32, repeat: u32) {
+    assert!(launcher.exists(), "{} not found: build it with cargo build --release -p eepa-liggghts", launcher.display());
+    std::fs::write(dir.join("platen.stl"), PLATEN_STL).unwrap();
+    // The platen rests on the highest sphere, so that a few spheres touch it all along.
+    let platen_z = positions.iter().map(|p| p[2]).fold(0.0, f64::max) + 0.5e-3 - 1e-6;
+    for (i, v) in VARIANTS.iter().enumerate() {
+        std::fs::write(dir.join(format!("in.feature{i}")), bench_deck(positions, steps, &variant_materials(v, platen_z))).unwrap();
+    }
+    let mut dem_t = vec![Vec::new(); VARIANTS.len()];
+    let mut lig_t = vec![Vec::new(); VARIANTS.len()];
+    for round in 0..repeat {
+        eprintln!("round {} of {repeat}", round + 1);
+        for i in 0..VARIANTS.len() {
+            let deck = format!("in.feature{i}");
+            let mut c = Command::new(dem);
+            c.env("RAYON_NUM_THREADS", "1").args(["-in", &deck, "-screen", "none", "-log", "log.fdem"]);
+            dem_t[i].push(timed(&mut c, dir, "log.fdem", "eepa-dem"));
+            let mut c = Command::new(launcher);
+            c.args(["-in", &deck, "-screen", "/dev/null", "-log", "log.flig"]);
+            lig_t[i].push(timed(&mut c, dir, "log.flig", "LIGGGHTS + eepa"));
+        }
+    }
+    let dem_m: Vec<f64> = dem_t.iter_mut().map(|t| median(t)).collect();
+    let lig_m: Vec<f64> = lig_t.iter_mut().map(|t| median(t)).collect();
+    let per = |s: f64| 1e9 * s / (positions.len() as f64 * steps as f64);
+    println!("\n| deck | eepa-dem (ns/particle-step) | vs full | LIGGGHTS + eepa (ns/particle-step) | vs full | LIGGGHTS / eepa-dem |");
+    println!("|---|---|---|---|---|---|");
+    for (i, v) in VARIANTS.iter().enumerate() {
+        println!(
+            "| {} | {:.1} | {:.3} | {:.1} | {:.3} | {:.2} |",
+            v.name,
+            per(dem_m[i]),
+            dem_m[i] / dem_m[0],
+            per(lig_m[i]),
+            lig_m[i] / lig_m[0],
+            lig_m[i] / dem_m[i]
+        );
+    }
 }
 
 fn last_positions(dump: &Path) -> Vec<[f64; 3]> {
@@ -147,6 +276,7 @@ fn main() {
     let mut steps = 10_000u32;
     let mut repeat = 3u32;
     let mut eepa = false;
+    let mut feature_table = false;
     let args: Vec<String> = std::env::args().skip(1).collect();
     let mut i = 0;
     while i < args.len() {
@@ -155,6 +285,11 @@ fn main() {
             "--settle" => settle = value(),
             "--steps" => steps = value(),
             "--repeat" => repeat = value(),
+            "--features" => {
+                feature_table = true;
+                i += 1;
+                continue;
+            }
             "--model" => {
                 eepa = match args.get(i + 1).map(String::as_str) {
                     Some("eepa") => true,
@@ -162,7 +297,7 @@ fn main() {
                     other => panic!("--model eepa|edinburgh, not {other:?}"),
                 }
             }
-            other => panic!("unknown argument {other} (--settle N --steps M --repeat K --model edinburgh|eepa)"),
+            other => panic!("unknown argument {other} (--settle N --steps M --repeat K --model edinburgh|eepa --features)"),
         }
         i += 2;
     }
@@ -181,6 +316,13 @@ fn main() {
         std::fs::rename(dir.join("settle.dump"), &packing).unwrap();
     }
     let positions = last_positions(&packing);
+    let launcher = exe.parent().unwrap().parent().unwrap().join("liggghts-eepa");
+    if feature_table {
+        let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
+        println!("feature variants: {} spheres, {steps} measured steps, {repeat} interleaved rounds; load average {}", positions.len(), load.trim());
+        features(&dir, &dem, &launcher, &positions, steps, repeat);
+        return;
+    }
     std::fs::write(dir.join("in.bench"), bench_deck(&positions, steps, if eepa { MATERIALS_EEPA } else { MATERIALS })).unwrap();
     let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
     println!(
@@ -192,7 +334,6 @@ fn main() {
 
     let mut results: Vec<(String, f64)> = Vec::new();
     let have_liggghts = Command::new("sh").args(["-c", "command -v liggghts"]).output().map(|o| o.status.success()).unwrap_or(false);
-    let launcher = exe.parent().unwrap().parent().unwrap().join("liggghts-eepa");
     let mut engines: Vec<(String, Command)> = Vec::new();
     if eepa && !launcher.exists() {
         println!("{} not found: build it with cargo build --release -p eepa-liggghts", launcher.display());

@@ -29,6 +29,16 @@ fn energy_option(args: Vec<String>) -> Result<(Vec<String>, Option<String>), Str
 }
 
 fn main() -> ExitCode {
+    // The whole run happens on a worker of rayon's pool: a parallel pair loop then starts its
+    // first block on this thread at once and wakes only the other workers. Called from outside
+    // the pool, every step's pair loop would hand all its work over and wait for it.
+    match rayon::ThreadPoolBuilder::new().build() {
+        Ok(pool) => pool.install(run_command_line),
+        Err(_) => run_command_line(),
+    }
+}
+
+fn run_command_line() -> ExitCode {
     let (args, energy) = match energy_option(std::env::args().skip(1).collect()) {
         Ok(parsed) => parsed,
         Err(e) => {

@@ -19,7 +19,7 @@ use crate::step::contacts::{PairContacts, PairOutput};
 
 /// Target size of a block of the pair list (see [`pair_forces`]): large enough that a block
 /// pays for its buffers, small enough for two cores to share a 2,500-sphere packing.
-pub const BLOCK_PAIRS: usize = 4096;
+pub const BLOCK_PAIRS: usize = 1024;
 
 /// Per-pair constants cached at a neighbour build (see [`ContactKernel::pair_constants`]).
 pub type PairConstants = [f64; 4];
