@@ -215,6 +215,10 @@ fn features(dir: &Path, dem: &Path, launcher: &Path, positions: &[[f64; 3]], ste
     for (i, v) in VARIANTS.iter().enumerate() {
         std::fs::write(dir.join(format!("in.feature{i}")), bench_deck(positions, steps, &variant_materials(v, platen_z))).unwrap();
     }
+    if repeat == 0 {
+        println!("decks written: {}/in.feature0 … in.feature{} (--repeat 0 runs nothing)", dir.display(), VARIANTS.len() - 1);
+        return;
+    }
     let mut dem_t = vec![Vec::new(); VARIANTS.len()];
     let mut lig_t = vec![Vec::new(); VARIANTS.len()];
     for round in 0..repeat {
