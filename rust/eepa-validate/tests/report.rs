@@ -1,7 +1,7 @@
 //! The comparison and the report on a recorded harness run
 //! (`validation/fixtures/ci-edinburgh-harness`, analysed without running anything).
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
 use eepa_validate::compare::{ratio, Family};
@@ -10,22 +10,8 @@ use eepa_validate::engines::Model;
 use eepa_validate::pipeline::{execute, Config, NoiseMethod, Outcome};
 use eepa_validate::report::{summary_markdown, write_report};
 
-fn fixture() -> PathBuf {
-    eepa_validate::compiled_repo().join("validation/fixtures/ci-edinburgh-harness")
-}
-
-fn copy_dir(from: &Path, to: &Path) {
-    std::fs::create_dir_all(to).unwrap();
-    for entry in std::fs::read_dir(from).unwrap() {
-        let entry = entry.unwrap();
-        let target = to.join(entry.file_name());
-        if entry.file_type().unwrap().is_dir() {
-            copy_dir(&entry.path(), &target);
-        } else {
-            std::fs::copy(entry.path(), target).unwrap();
-        }
-    }
-}
+mod common;
+use common::{copy_dir, fixture};
 
 /// The fixture copied into a fresh output folder, analysed.
 fn analysed(out: &Path) -> Outcome {

@@ -2,7 +2,7 @@
 //! engine that fails whatever it is asked (`/bin/false`): nothing done is run again, and only
 //! what is missing is started. No simulation runs.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use eepa_validate::curves::LEVELS_KPA;
 use eepa_validate::engines::Model;
@@ -10,22 +10,8 @@ use eepa_validate::packing;
 use eepa_validate::pipeline::{execute, Config, NoiseMethod, PERTURBATION_M};
 use eepa_validate::runner::RunRecord;
 
-fn fixture() -> PathBuf {
-    eepa_validate::compiled_repo().join("validation/fixtures/ci-edinburgh-harness")
-}
-
-fn copy_dir(from: &Path, to: &Path) {
-    std::fs::create_dir_all(to).unwrap();
-    for entry in std::fs::read_dir(from).unwrap() {
-        let entry = entry.unwrap();
-        let target = to.join(entry.file_name());
-        if entry.file_type().unwrap().is_dir() {
-            copy_dir(&entry.path(), &target);
-        } else {
-            std::fs::copy(entry.path(), target).unwrap();
-        }
-    }
-}
+mod common;
+use common::{copy_dir, fixture};
 
 const PIPELINES: [(&str, Option<u64>); 4] = [
     ("liggghts", None),

@@ -13,26 +13,8 @@ use eepa_validate::study::{
     Status, StudyConfig, StudyRow,
 };
 
-fn fixture() -> PathBuf {
-    eepa_validate::compiled_repo()
-        .join("validation")
-        .join("fixtures")
-        .join("ci-edinburgh-harness")
-        .join("runs")
-}
-
-fn copy_dir(from: &Path, to: &Path) {
-    std::fs::create_dir_all(to).unwrap();
-    for entry in std::fs::read_dir(from).unwrap() {
-        let path = entry.unwrap().path();
-        let target = to.join(path.file_name().unwrap());
-        if path.is_dir() {
-            copy_dir(&path, &target);
-        } else {
-            std::fs::copy(&path, &target).unwrap();
-        }
-    }
-}
+mod common;
+use common::{copy_dir, fixture};
 
 fn stages_csv(cpu_each: f64, stages: &[(&str, &str)]) -> String {
     let mut s = String::from("stage,wall_s,cpu_s,exit,command\n");
@@ -56,7 +38,7 @@ const ALL_STAGES: [(&str, &str); 5] = [
 /// variant at 2 us (the other twin's records).
 fn recorded_study(out: &Path) -> PathBuf {
     let runs = out.join("runs");
-    let fx = fixture();
+    let fx = fixture().join("runs");
     copy_dir(&fx.join("fill"), &runs.join("fill"));
     let point = |variant: &str, dt: &str| runs.join("liggghts").join(variant).join(format!("dt_{dt}us"));
     for (variant, dt, from, cpu) in [
@@ -193,7 +175,7 @@ fn recorded_points_are_judged_and_compared_with_the_finest_step() {
     // errors: against the finest stable step, exactly compare.rs' relative differences
     let r = reference_index(&points, EngineKind::Liggghts).unwrap();
     assert_eq!(points[r].dt_s, 1e-6);
-    let fx = fixture();
+    let fx = fixture().join("runs");
     let reference = analyse("r", &PipelineDirs::nested(&fx.join("liggghts")), 10).unwrap();
     let perturbed = analyse("p", &PipelineDirs::nested(&fx.join("liggghts@7")), 10).unwrap();
     let e = points[at("paper", 2e-6)].errors.clone().unwrap();
