@@ -532,12 +532,7 @@ fn run_stages(
         std::fs::write(dir.join("packing.data"), data)?;
         jobs.push(job);
     }
-    let done = runs.len() + reused.iter().flatten().count();
-    runs.extend(merge(
-        reused,
-        run_all(&jobs, decks, config.cores, done, total),
-    ));
-    write_runs(config, &runs)?;
+    run_stage(config, decks, &mut runs, reused, &jobs, total)?;
 
     // Unconfined compressions, each from its saved state, in its own folder (a second run
     // in the consolidation's folder would share its files).
@@ -581,26 +576,28 @@ fn run_stages(
             jobs.push(job);
         }
     }
-    let done = runs.len() + reused.iter().flatten().count();
-    runs.extend(merge(
-        reused,
-        run_all(&jobs, decks, config.cores, done, total),
-    ));
-    write_runs(config, &runs)?;
+    run_stage(config, decks, &mut runs, reused, &jobs, total)?;
     if !config.keep_restarts {
         remove_restarts(&runs_dir)?;
     }
     Ok(runs)
 }
 
-/// The records of one stage in the pipelines' order: each slot's reused record, or the next of
-/// the records of the jobs that ran.
-fn merge(slots: Vec<Option<RunRecord>>, ran: Vec<RunRecord>) -> Vec<RunRecord> {
-    let mut ran = ran.into_iter();
-    slots
-        .into_iter()
-        .filter_map(|slot| slot.or_else(|| ran.next()))
-        .collect()
+/// Runs one stage's jobs and appends the stage's records to `runs` in the pipelines' order
+/// (each slot's reused record, or the next of the records of the jobs that ran), then rewrites
+/// runs.csv, so that an interrupted harness run leaves every finished stage on record.
+fn run_stage(
+    config: &Config,
+    decks: &Path,
+    runs: &mut Vec<RunRecord>,
+    reused: Vec<Option<RunRecord>>,
+    jobs: &[Job],
+    total: usize,
+) -> Result<()> {
+    let done = runs.len() + reused.iter().flatten().count();
+    let mut ran = run_all(jobs, decks, config.cores, done, total).into_iter();
+    runs.extend(reused.into_iter().filter_map(|slot| slot.or_else(|| ran.next())));
+    write_runs(config, runs)
 }
 
 fn write_runs(config: &Config, runs: &[RunRecord]) -> Result<()> {
