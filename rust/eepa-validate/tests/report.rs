@@ -6,35 +6,16 @@ use std::process::Command;
 
 use eepa_validate::compare::{ratio, Family};
 use eepa_validate::curves::rms;
-use eepa_validate::engines::Model;
-use eepa_validate::pipeline::{execute, Config, NoiseMethod, Outcome};
+use eepa_validate::pipeline::{execute, Outcome};
 use eepa_validate::report::{summary_markdown, write_report};
 
 mod common;
-use common::{copy_dir, fixture};
+use common::{copy_dir, fixture, fixture_config};
 
 /// The fixture copied into a fresh output folder, analysed.
 fn analysed(out: &Path) -> Outcome {
     copy_dir(&fixture(), out);
-    let config = Config {
-        repo: eepa_validate::compiled_repo(),
-        decks: None,
-        scale: "ci".into(),
-        model: Model::Edinburgh,
-        engines: vec!["liggghts".parse().unwrap(), "liggghts@7".parse().unwrap()],
-        out: out.to_path_buf(),
-        np: 1,
-        noise: NoiseMethod::Perturb,
-        noise_engine: None,
-        twins: 2,
-        k: 3.0,
-        cores: 2,
-        window: 10,
-        analyse_only: true,
-        resume: false,
-        keep_restarts: false,
-        invocation: "eepa-validate consolidation --analyse-only".into(),
-    };
+    let config = fixture_config(out);
     execute(config).unwrap()
 }
 

@@ -5,13 +5,12 @@
 use std::path::Path;
 
 use eepa_validate::curves::LEVELS_KPA;
-use eepa_validate::engines::Model;
 use eepa_validate::packing;
-use eepa_validate::pipeline::{execute, Config, NoiseMethod, PERTURBATION_M};
+use eepa_validate::pipeline::{execute, Config, PERTURBATION_M};
 use eepa_validate::runner::RunRecord;
 
 mod common;
-use common::{copy_dir, fixture};
+use common::{copy_dir, fixture, fixture_config};
 
 const PIPELINES: [(&str, Option<u64>); 4] = [
     ("liggghts", None),
@@ -47,23 +46,11 @@ fn finished_run(out: &Path) {
 
 fn config(out: &Path) -> Config {
     Config {
-        repo: eepa_validate::compiled_repo(),
-        decks: None,
-        scale: "ci".into(),
-        model: Model::Edinburgh,
-        engines: vec!["liggghts".parse().unwrap(), "liggghts@7".parse().unwrap()],
-        out: out.to_path_buf(),
-        np: 1,
-        noise: NoiseMethod::Perturb,
-        noise_engine: None,
-        twins: 2,
-        k: 3.0,
-        cores: 2,
-        window: 10,
         analyse_only: false,
         resume: true,
         keep_restarts: true,
         invocation: "eepa-validate consolidation --resume".into(),
+        ..fixture_config(out)
     }
 }
 
