@@ -247,9 +247,7 @@ impl<E: Exponents + Sync, S: SubKinds> Eepa<'_, E, S> {
             damping: c[1],
             branch: hys.branch,
         };
-        let mut native = NativeNormal::from_eepa_damped(self.exponents, law, &n, kin.overlap, self.eepa_friction_limit, if self.tangential_damping { c[3] } else { 0.0 });
-        native.gamman = c[1];
-        native
+        NativeNormal::from_eepa_damped(self.exponents, law, &n, kin.overlap, self.eepa_friction_limit, if self.tangential_damping { c[3] } else { 0.0 })
     }
 }
 
