@@ -67,6 +67,9 @@ pub struct Chart {
     pub series: Vec<PlotSeries>,
     /// Force the ranges' lower ends to 0.
     pub from_zero: bool,
+    /// Smallest span of each axis in data units (1 on a log10 chart is a decade), so that
+    /// points which nearly coincide do not stretch to the frame's corners; 0 for none.
+    pub min_span: f64,
 }
 
 /// The colours of the pipelines: reference, other engines, then twins.
@@ -84,12 +87,16 @@ pub const TWIN_COLORS: [RGBColor; 3] = [
 pub const PAPER_DEM_COLOR: RGBColor = RGBColor(0, 0, 0);
 pub const PAPER_TEST_COLOR: RGBColor = RGBColor(255, 127, 14);
 
-fn range(values: impl Iterator<Item = f64> + Clone, from_zero: bool) -> (f64, f64) {
+fn range(values: impl Iterator<Item = f64> + Clone, from_zero: bool, min_span: f64) -> (f64, f64) {
     let finite = values.filter(|v| v.is_finite());
-    let lo = finite.clone().fold(f64::INFINITY, f64::min);
-    let hi = finite.fold(f64::NEG_INFINITY, f64::max);
+    let mut lo = finite.clone().fold(f64::INFINITY, f64::min);
+    let mut hi = finite.fold(f64::NEG_INFINITY, f64::max);
     if !lo.is_finite() || !hi.is_finite() {
         return (0.0, 1.0);
+    }
+    if hi - lo < min_span {
+        let mid = 0.5 * (lo + hi);
+        (lo, hi) = (mid - 0.5 * min_span, mid + 0.5 * min_span);
     }
     let lo = if from_zero { lo.min(0.0) } else { lo };
     let span = if hi > lo { hi - lo } else { hi.abs().max(1.0) };
@@ -118,8 +125,8 @@ where
             [p.1 - e, p.1 + e]
         })
     });
-    let (x0, x1) = range(xs, chart.from_zero);
-    let (y0, y1) = range(ys.collect::<Vec<_>>().into_iter(), chart.from_zero);
+    let (x0, x1) = range(xs, chart.from_zero, chart.min_span);
+    let (y0, y1) = range(ys.collect::<Vec<_>>().into_iter(), chart.from_zero, chart.min_span);
     let mut ctx = ChartBuilder::on(area)
         .caption(&chart.title, ("sans-serif", 22))
         .margin(12)
@@ -234,4 +241,26 @@ pub fn write_panels(path: &Path, size: (u32, u32), columns: usize, charts: &[Cha
     root.present()
         .map_err(|e| anyhow!("writing {}: {e}", path.display()))?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::range;
+
+    #[test]
+    fn nearly_equal_points_get_the_minimum_span_around_them() {
+        let (lo, hi) = range([-0.76, -0.725].into_iter(), false, 1.0);
+        assert!(hi - lo >= 1.0, "span {}", hi - lo);
+        assert!(lo < -0.76 && hi > -0.725);
+        assert!(((lo + hi) / 2.0 - (-0.7425)).abs() < 1e-12, "centred on the points");
+    }
+
+    #[test]
+    fn a_wide_range_is_only_padded() {
+        let close = |a: (f64, f64), b: (f64, f64)| (a.0 - b.0).abs() < 1e-12 && (a.1 - b.1).abs() < 1e-12;
+        let wide = range([0.0, 10.0].into_iter(), false, 1.0);
+        assert!(close(wide, (-0.5, 10.5)), "{wide:?}");
+        let narrow_without_minimum = range([0.0, 0.1].into_iter(), false, 0.0);
+        assert!(close(narrow_without_minimum, (-0.005, 0.105)), "{narrow_without_minimum:?}");
+    }
 }

@@ -297,6 +297,7 @@ fn write_plots(outcome: &Outcome, dir: &Path) -> Result<Vec<PathBuf>> {
             y_label: "vertical stress, kPa".into(),
             series,
             from_zero: true,
+            min_span: 0.0,
         },
     )?;
     files.push(path);
@@ -364,6 +365,7 @@ fn write_plots(outcome: &Outcome, dir: &Path) -> Result<Vec<PathBuf>> {
             y_label: "bulk density, kg/m³".into(),
             series,
             from_zero: false,
+            min_span: 0.0,
         },
     )?;
     files.push(path);
@@ -403,6 +405,7 @@ fn write_plots(outcome: &Outcome, dir: &Path) -> Result<Vec<PathBuf>> {
                 y_label: "axial stress, kPa".into(),
                 series,
                 from_zero: true,
+                min_span: 0.0,
             }
         })
         .collect();
@@ -464,6 +467,7 @@ fn write_plots(outcome: &Outcome, dir: &Path) -> Result<Vec<PathBuf>> {
             y_label: "unconfined yield strength σc, kPa".into(),
             series,
             from_zero: true,
+            min_span: 0.0,
         },
     )?;
     files.push(path);

@@ -1823,6 +1823,7 @@ pub fn write_report(o: &StudyOutcome) -> Result<Vec<PathBuf>> {
             y_label: "log10 relative error".into(),
             series,
             from_zero: false,
+            min_span: 1.0,
         });
     }
     let plot_a = o.config.out.join("plots").join("error_vs_cost.png");
@@ -1859,6 +1860,7 @@ pub fn write_report(o: &StudyOutcome) -> Result<Vec<PathBuf>> {
             y_label: "sigma_c, kPa".into(),
             series,
             from_zero: true,
+            min_span: 0.0,
         },
     )?;
     Ok(vec![csv_path, md, plot_a, plot_b])
