@@ -328,6 +328,10 @@ fn main() {
         return;
     }
     std::fs::write(dir.join("in.bench"), bench_deck(&positions, steps, if eepa { MATERIALS_EEPA } else { MATERIALS })).unwrap();
+    if repeat == 0 {
+        println!("deck written: {} (--repeat 0 times nothing)", dir.join("in.bench").display());
+        return;
+    }
     let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
     println!(
         "dense deck ({}): {} spheres, {steps} measured steps, {repeat} interleaved rounds; load average {}",

@@ -28,7 +28,7 @@ fn main() {
         interpreter.variables_mut().define_from_command_line(name, &[value.clone()]).expect("variable");
     }
     std::env::set_current_dir(deck.parent().unwrap()).unwrap();
-    let mut out = eepa_dem::output::Output::default();
+    let mut out = eepa_dem::console::Output::default();
     out.screen = None;
     out.open_log("log.schedule", false).expect("log file");
     let mut engine = eepa_dem::Engine::new(out);

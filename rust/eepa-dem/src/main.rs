@@ -9,7 +9,7 @@ use std::io::{BufWriter, IsTerminal};
 use std::process::ExitCode;
 
 use eepa_deck::{CommandLine, Interpreter, OutputTarget};
-use eepa_dem::output::Output;
+use eepa_dem::console::Output;
 use eepa_dem::Engine;
 
 /// Take eepa-dem's own `-energy FILE` out of the arguments (the rest are LIGGGHTS').
@@ -82,13 +82,13 @@ fn run_command_line() -> ExitCode {
         }
     }
     if std::io::stderr().is_terminal() {
-        out.progress = Some(eepa_dem::output::progress::Progress::default());
+        out.progress = Some(eepa_dem::console::progress::Progress::default());
     }
     eepa_dem::signal::install();
     let mut engine = Engine::new(out);
     if let Some(path) = energy {
         match eepa_dem::step::energy::Ledger::create(&path) {
-            Ok(ledger) => engine.scene.energy = Some(Box::new(ledger)),
+            Ok(ledger) => engine.state.energy = Some(Box::new(ledger)),
             Err(e) => {
                 eprintln!("ERROR: command line: {e}");
                 return ExitCode::from(2);

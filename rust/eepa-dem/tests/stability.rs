@@ -309,7 +309,7 @@ fn the_exact_check_runs_only_when_its_margin_is_used_up() {
     let g = K * 0.01 * R / mass();
     let wrapper = format!("variable dt index {:e}\nvariable steps index 3000\nvariable g index {g:e}\ninclude in.floor\n", 0.5 * wall_estimate());
     std::fs::write(dir.path().join("in.wrapper"), wrapper).unwrap();
-    let mut out = eepa_dem::output::Output::default();
+    let mut out = eepa_dem::console::Output::default();
     out.screen = None;
     let mut engine = eepa_dem::Engine::new(out);
     let cwd = std::env::current_dir().unwrap();

@@ -11,19 +11,24 @@
 //!   vector with several. `ave` divides the sum by the group's atom count; min and max of an
 //!   empty group are ±1e20.
 
-use crate::engine::Engine;
 use crate::scene::particles::INERTIA;
 use crate::scene::Scene;
+
+/// What a compute reads: the scene, and the other computes (`reduce` of `c_ID`).
+pub struct ComputeView<'a> {
+    pub scene: &'a Scene,
+    pub computes: &'a [Box<dyn Compute>],
+}
 
 pub trait Compute {
     fn id(&self) -> &str;
     fn style(&self) -> &str;
     /// `c_ID`.
-    fn scalar(&self, _engine: &Engine) -> Result<f64, String> {
+    fn scalar(&self, _engine: &ComputeView) -> Result<f64, String> {
         Err(format!("compute {} ({}) has no global scalar", self.id(), self.style()))
     }
     /// `c_ID[i]`, 1-based.
-    fn vector(&self, _index: usize, _engine: &Engine) -> Result<f64, String> {
+    fn vector(&self, _index: usize, _engine: &ComputeView) -> Result<f64, String> {
         Err(format!("compute {} ({}) has no global vector", self.id(), self.style()))
     }
     /// Number of per-atom columns: None without per-atom values, Some(0) for one value per
@@ -33,7 +38,7 @@ pub trait Compute {
     }
     /// Per-atom values by particle index: the column `column` (1-based; None for a
     /// one-column compute).
-    fn peratom(&self, _engine: &Engine, _column: Option<usize>) -> Result<Vec<f64>, String> {
+    fn peratom(&self, _engine: &ComputeView, _column: Option<usize>) -> Result<Vec<f64>, String> {
         Err(format!("compute {} ({}) does not calculate per-atom values", self.id(), self.style()))
     }
 }
@@ -51,7 +56,7 @@ impl Compute for ErotateSphere {
     fn style(&self) -> &str {
         "erotate/sphere"
     }
-    fn scalar(&self, engine: &Engine) -> Result<f64, String> {
+    fn scalar(&self, engine: &ComputeView) -> Result<f64, String> {
         let p = &engine.scene.particles;
         let mut sum = 0.0;
         for i in 0..p.len() {
@@ -107,7 +112,7 @@ impl Compute for ContactAtom {
     fn peratom_columns(&self) -> Option<usize> {
         Some(0)
     }
-    fn peratom(&self, engine: &Engine, _column: Option<usize>) -> Result<Vec<f64>, String> {
+    fn peratom(&self, engine: &ComputeView, _column: Option<usize>) -> Result<Vec<f64>, String> {
         if engine.scene.pair_style.is_none() {
             return Err("Compute contact/atom requires a pair style be defined".into());
         }
@@ -216,7 +221,7 @@ impl Compute for PropertyAtom {
     fn peratom_columns(&self) -> Option<usize> {
         Some(if self.fields.len() == 1 { 0 } else { self.fields.len() })
     }
-    fn peratom(&self, engine: &Engine, column: Option<usize>) -> Result<Vec<f64>, String> {
+    fn peratom(&self, engine: &ComputeView, column: Option<usize>) -> Result<Vec<f64>, String> {
         let field = match (column, self.fields.len()) {
             (None, 1) => self.fields[0],
             (Some(k), n) if n > 1 && (1..=n).contains(&k) => self.fields[k - 1],
@@ -305,7 +310,7 @@ impl Reduce {
         Ok(Reduce { id: id.to_string(), groupbit, mode, inputs })
     }
 
-    fn one(&self, engine: &Engine, k: usize) -> Result<f64, String> {
+    fn one(&self, engine: &ComputeView, k: usize) -> Result<f64, String> {
         let p = &engine.scene.particles;
         let values: Vec<f64> = match &self.inputs[k] {
             ReduceInput::Attribute(a) => (0..p.len()).map(|i| a.value(&engine.scene, i)).collect(),
@@ -353,13 +358,13 @@ impl Compute for Reduce {
     fn style(&self) -> &str {
         "reduce"
     }
-    fn scalar(&self, engine: &Engine) -> Result<f64, String> {
+    fn scalar(&self, engine: &ComputeView) -> Result<f64, String> {
         if self.inputs.len() != 1 {
             return Err(format!("compute {} reduces {} inputs: it has a global vector (c_{}[i]), no scalar", self.id, self.inputs.len(), self.id));
         }
         self.one(engine, 0)
     }
-    fn vector(&self, index: usize, engine: &Engine) -> Result<f64, String> {
+    fn vector(&self, index: usize, engine: &ComputeView) -> Result<f64, String> {
         if self.inputs.len() == 1 {
             return Err(format!("compute {} reduces one input: it has a global scalar (c_{}), no vector", self.id, self.id));
         }

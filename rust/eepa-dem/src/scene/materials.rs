@@ -121,10 +121,9 @@ impl GranSpec {
             }
             i += 2;
         }
-        for (k, w) in args[i..].iter().enumerate() {
+        for w in &args[i..] {
             if matches!(w.as_str(), "tangential" | "cohesion" | "rolling_friction" | "surface" | "model") {
                 // LIGGGHTS' order is fixed: a sub-model word after the settings started is an error.
-                let _ = k;
                 return Err(format!(
                     "'{w}' is out of order: LIGGGHTS takes model, tangential, cohesion, rolling_friction, surface, then settings"
                 ));

@@ -609,7 +609,7 @@ impl Mesh {
     /// The moving state a restart keeps: node positions, centres and bounding radii exactly
     /// as the run left them (translations accumulate rounding), the reference point, and the
     /// force/torque totals (LIGGGHTS' mesh restart data: nodes, p_ref).
-    pub fn save_state(&self, w: &mut crate::state::codec::Writer) {
+    pub fn save_state(&self, w: &mut crate::codec::Writer) {
         w.u64(self.tris.len() as u64);
         for t in &self.tris {
             for n in t.node {
@@ -626,7 +626,7 @@ impl Mesh {
     }
 
     /// Take the state [`Mesh::save_state`] wrote; the mesh must have the same triangles.
-    pub fn load_state(&mut self, r: &mut crate::state::codec::Reader) -> Result<(), String> {
+    pub fn load_state(&mut self, r: &mut crate::codec::Reader) -> Result<(), String> {
         let n = r.u64()? as usize;
         if n != self.tris.len() {
             return Err(format!(

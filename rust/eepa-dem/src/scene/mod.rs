@@ -1,9 +1,7 @@
 //! The scene: everything a deck sets up and a run advances — the box, regions, particles,
-//! properties, the pair style, meshes — as plain data. Fixes that act on it each step live in
-//! [`fixes`]; the stages of a step live in `crate::step`.
+//! properties, the pair style, meshes — as plain data. It imports nothing of the layers that
+//! act on it: the fixes and the stages of a step are `crate::step`.
 
-pub mod fixes;
-pub mod insert;
 pub mod materials;
 pub mod mesh;
 pub mod parse;
@@ -150,8 +148,6 @@ pub struct Scene {
     pub meshes: Vec<Mesh>,
     /// `hard_particles yes`.
     pub hard_particles: bool,
-    /// The energy ledger (`eepa-dem -energy FILE`), fed by the pair and wall loops.
-    pub energy: Option<Box<crate::step::energy::Ledger>>,
 }
 
 impl Scene {

@@ -24,13 +24,58 @@
 //! pairs is kept with the particles and used by the next `pair_style gran` whose history has
 //! the same layout.
 
-use crate::engine::Engine;
+use crate::scene::particles::Particles;
 use crate::scene::{Boundary, Domain};
-use crate::state::codec::{Reader, Writer};
+use crate::codec::{Reader, Writer};
 
 const MAGIC: &[u8] = b"EEPA-DEM RESTART\n";
 /// Bumped whenever the layout changes; older files are refused with a clear message.
 pub const VERSION: u32 = 1;
+
+/// What `write_restart` saves, borrowed from the engine.
+pub struct Snapshot<'a> {
+    pub step: u64,
+    /// Simulated time at step `time_origin_step`, s.
+    pub time_origin: f64,
+    pub time_origin_step: u64,
+    /// Time step, s.
+    pub dt: f64,
+    pub sort_every: u64,
+    pub sort_binsize: f64,
+    pub next_sort: u64,
+    pub domain: &'a Domain,
+    pub groups: &'a [String],
+    pub particles: &'a Particles,
+    /// History doubles per listed pair.
+    pub stride: usize,
+    /// The pair list by particle index at the list's last build, with `ids_at_build`.
+    pub pairs: &'a [[u32; 2]],
+    pub ids_at_build: &'a [u32],
+    pub history: &'a [f64],
+    pub touched: &'a [bool],
+    /// The states of the fixes that keep one.
+    pub fixes: Vec<SavedFix>,
+}
+
+/// What `read_restart` restores.
+pub struct Restored {
+    pub step: u64,
+    pub time_origin: f64,
+    pub time_origin_step: u64,
+    pub dt: f64,
+    pub sort_every: u64,
+    pub sort_binsize: f64,
+    pub next_sort: u64,
+    pub domain: Domain,
+    pub groups: Vec<String>,
+    pub particles: Particles,
+    pub stride: usize,
+    /// The pair list by index into `particles`.
+    pub pairs: Vec<[u32; 2]>,
+    pub history: Vec<f64>,
+    pub touched: Vec<bool>,
+    pub fixes: Vec<SavedFix>,
+}
 
 /// A fix's state read from a restart file, waiting for the deck to re-create the fix.
 #[derive(Clone, Debug)]
@@ -57,21 +102,22 @@ fn boundary_of(code: u8) -> Result<Boundary, String> {
     }
 }
 
-/// Write the engine's state to `path`.
-pub fn write(engine: &Engine, path: &str) -> Result<(), String> {
-    let domain = engine.scene.domain().map_err(|_| "Write_restart command before simulation box is defined".to_string())?;
+/// Write `snapshot` to `path`.
+pub fn write(snapshot: &Snapshot, path: &str) -> Result<(), String> {
+    let s = snapshot;
+    let domain = s.domain;
     let mut w = Writer::default();
     w.bytes.extend_from_slice(MAGIC);
     w.u32(VERSION);
-    w.u64(engine.step);
-    w.f64(engine.time_origin);
-    w.u64(engine.time_origin_step);
-    w.f64(engine.settings.dt);
+    w.u64(s.step);
+    w.f64(s.time_origin);
+    w.u64(s.time_origin_step);
+    w.f64(s.dt);
     // LIGGGHTS keeps the sort settings in its restart header; the schedule makes a resumed
     // run sort when the uninterrupted one would.
-    w.u64(engine.settings.sort_every);
-    w.f64(engine.settings.sort_binsize);
-    w.u64(engine.state.next_sort);
+    w.u64(s.sort_every);
+    w.f64(s.sort_binsize);
+    w.u64(s.next_sort);
     for v in [domain.lo, domain.hi, domain.lo_initial, domain.hi_initial] {
         w.vec3(v);
     }
@@ -79,11 +125,11 @@ pub fn write(engine: &Engine, path: &str) -> Result<(), String> {
         w.u8(boundary_code(*side));
     }
     w.u64(domain.ntypes as u64);
-    w.u64(engine.groups.len() as u64);
-    for g in &engine.groups {
+    w.u64(s.groups.len() as u64);
+    for g in s.groups {
         w.str(g);
     }
-    let p = &engine.scene.particles;
+    let p = s.particles;
     w.u32s(&p.id);
     w.u32s(&p.kind);
     w.u32s(&p.mask);
@@ -94,32 +140,26 @@ pub fn write(engine: &Engine, path: &str) -> Result<(), String> {
         w.f64s(v);
     }
     // Contacts, by particle ID: indices may belong to the list's last build.
-    let c = &engine.state.contacts;
-    let ids = &engine.state.ids_at_build;
-    w.u64(c.stride as u64);
-    let mut pairs = Vec::with_capacity(2 * c.pairs.len());
-    for pair in &c.pairs {
+    let ids = s.ids_at_build;
+    w.u64(s.stride as u64);
+    let mut pairs = Vec::with_capacity(2 * s.pairs.len());
+    for pair in s.pairs {
         match (ids.get(pair[0] as usize), ids.get(pair[1] as usize)) {
             (Some(&a), Some(&b)) => pairs.extend([a, b]),
             _ => return Err("write_restart: the contact list does not match the particles (internal error)".into()),
         }
     }
     w.u32s(&pairs);
-    w.f64s(&c.history);
-    w.u64(c.touched.len() as u64);
-    for &t in &c.touched {
+    w.f64s(s.history);
+    w.u64(s.touched.len() as u64);
+    for &t in s.touched {
         w.bool(t);
     }
-    let states: Vec<(String, String, Vec<u8>)> = engine
-        .fixes
-        .iter()
-        .filter_map(|f| f.save_state(&engine.scene).map(|s| (f.id().to_string(), f.style().to_string(), s)))
-        .collect();
-    w.u64(states.len() as u64);
-    for (id, style, data) in &states {
-        w.str(id);
-        w.str(style);
-        w.blob(data);
+    w.u64(s.fixes.len() as u64);
+    for fix in &s.fixes {
+        w.str(&fix.id);
+        w.str(&fix.style);
+        w.blob(&fix.data);
     }
     // Write whole or not at all: a stopped run must not leave half a restart file.
     let tmp = format!("{path}.part");
@@ -127,11 +167,8 @@ pub fn write(engine: &Engine, path: &str) -> Result<(), String> {
     std::fs::rename(&tmp, path).map_err(|e| format!("Cannot write restart file {path}: {e}"))
 }
 
-/// Read `path` into a fresh engine state (no box may exist yet).
-pub fn read(engine: &mut Engine, path: &str) -> Result<(), String> {
-    if engine.scene.domain.is_some() {
-        return Err("Cannot read_restart after simulation box is defined".into());
-    }
+/// Read `path`.
+pub fn read(path: &str) -> Result<Restored, String> {
     let bytes = std::fs::read(path).map_err(|e| format!("Cannot open restart file {path}: {e}"))?;
     if !bytes.starts_with(MAGIC) {
         return Err(format!("{path} is not an eepa-dem restart file (LIGGGHTS' binary restart files are not readable; use write_data/read_data to exchange packings)"));
@@ -154,7 +191,7 @@ pub fn read(engine: &mut Engine, path: &str) -> Result<(), String> {
     let ntypes = r.u64()? as usize;
     let ngroups = r.u64()? as usize;
     let groups = (0..ngroups).map(|_| r.str()).collect::<Result<Vec<_>, _>>()?;
-    let p = crate::scene::particles::Particles {
+    let p = Particles {
         id: r.u32s()?,
         kind: r.u32s()?,
         mask: r.u32s()?,
@@ -198,24 +235,21 @@ pub fn read(engine: &mut Engine, path: &str) -> Result<(), String> {
     if !r.at_end() {
         return Err(format!("restart file {path} is corrupt (data after the end)"));
     }
-    // Everything read: now change the engine.
-    engine.step = step;
-    engine.time_origin = time_origin;
-    engine.time_origin_step = time_origin_step;
-    engine.settings.dt = dt;
-    engine.settings.sort_every = sort_every;
-    engine.settings.sort_binsize = sort_binsize;
-    engine.state.next_sort = next_sort;
-    engine.settings.atom_style = true;
-    engine.settings.units = true;
-    engine.scene.boundary = Some(boundary);
-    engine.scene.domain = Some(Domain { lo, hi, lo_initial, hi_initial, boundary, ntypes });
-    engine.groups = groups;
-    engine.scene.particles = p;
-    engine.state.contacts.restore(stride, pairs, history, touched, n)?;
-    engine.state.ids_at_build = engine.scene.particles.id.clone();
-    engine.state.force_rebuild = true;
-    engine.restart_states = states;
-    engine.has_run = false;
-    Ok(())
+    Ok(Restored {
+        step,
+        time_origin,
+        time_origin_step,
+        dt,
+        sort_every,
+        sort_binsize,
+        next_sort,
+        domain: Domain { lo, hi, lo_initial, hi_initial, boundary, ntypes },
+        groups,
+        particles: p,
+        stride,
+        pairs,
+        history,
+        touched,
+        fixes: states,
+    })
 }

@@ -8,6 +8,13 @@
 
 use eepa_law::Vec3;
 
+/// Target size of a block of the pair list (see `step::force::pair_forces`): large enough that
+/// a block pays for its buffers, small enough for two cores to share a 2,500-sphere packing.
+pub const BLOCK_PAIRS: usize = 1024;
+
+/// Per-pair constants cached at a neighbour build (`ContactKernel::pair_constants`).
+pub type PairConstants = [f64; 4];
+
 /// What one overlapping pair produces: the force on i and both torques.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct PairOutput {
@@ -26,7 +33,7 @@ pub struct PairContacts {
     /// Listed pairs (particle indices, i < j), sorted.
     pub pairs: Vec<[u32; 2]>,
     /// Per-pair constants cached at the build (m*, a law-specific value, R*).
-    pub constants: Vec<crate::step::force::PairConstants>,
+    pub constants: Vec<PairConstants>,
     /// History of pair k at k·stride .. (k+1)·stride.
     pub history: Vec<f64>,
     /// LIGGGHTS' contact flag: the pair touched since the last rebuild, its history is live.
@@ -154,7 +161,7 @@ impl PairContacts {
             }
         }
         self.active = vec![false; pairs.len()];
-        self.blocks = blocks(&pairs, crate::step::force::BLOCK_PAIRS);
+        self.blocks = blocks(&pairs, BLOCK_PAIRS);
         self.constants.clear();
         self.pairs = pairs;
         self.history = history;

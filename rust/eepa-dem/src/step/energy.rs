@@ -45,24 +45,21 @@
 //! such event adds O(f0 |vn| dt). Stated tolerance: |residual| ≤ C dt² with C set by the
 //! scene; the tests pin the order (halving dt quarters it) and the size on each case.
 //!
-//! Off (the default), nothing here runs: the pair loop of `force` and the wall loops with the
-//! `()` tally are the same code as without this module. On, the pair loop is this module's
-//! serial copy of `force::pair_forces_serial` (the same additions in the same order, so the
-//! trajectory is bit-identical) that also splits each contact's force into the channels.
+//! Off (the default), nothing here runs: the pair and wall loops run with the `()` tally, the
+//! same code as without this module. On, they run with [`LedgerTally`], which splits each
+//! contact's force into the channels as it is added; the pair loop then runs serially and
+//! unbatched, with the same additions in the same order, so the trajectory is bit-identical.
 
 use std::fs::File;
 use std::io::{BufWriter, Write};
 
 use eepa_law::energy::{hertz_energy, linear_energy, spring_energy, HystereticEnergy};
 use eepa_law::native::Tangent;
-use eepa_law::{pair_kinematics, Bodies, ContactForces, Kinematics, RollingModel, Vec3};
+use eepa_law::{ContactForces, Kinematics, RollingModel, Vec3};
 
-use crate::engine::Engine;
-use crate::scene::fixes::Gravity;
 use crate::scene::materials::ResolvedGran;
 use crate::scene::particles::{Particles, INERTIA};
-use crate::step::contacts::PairContacts;
-use crate::step::force::{ContactKernel, Edinburgh, Eepa, EepaMixed, HertzKernel, Hooke, ParticleView};
+use crate::step::force::{ContactKernel, Edinburgh, Eepa, EepaMixed, HertzKernel, Hooke, Tally};
 
 /// Which side of a contact is not particle i: particle type j, or a wall.
 #[derive(Clone, Copy, Debug)]
@@ -481,120 +478,19 @@ pub fn kinetic_energy(p: &Particles) -> (f64, f64) {
     (translational, rotational)
 }
 
-/// The particle-pair forces with the ledger on: `force::pair_forces_serial`'s loop (same
-/// overlap test, same history and contact flags, the same additions to `f` and `torque` in
-/// the same order), recording each contact in `ledger`.
-#[allow(clippy::too_many_arguments)]
-pub fn pair_forces<K: ContactEnergy>(
-    kernel: &K,
-    layout: Layout,
-    p: ParticleView,
-    contacts: &mut PairContacts,
-    f: &mut [Vec3],
-    torque: &mut [Vec3],
-    dt: f64,
-    update: bool,
-    ledger: &mut Ledger,
-) {
-    let stride = contacts.stride;
-    let n = p.x.len();
-    let PairContacts { pairs, constants, history, touched, active, blocks, .. } = contacts;
-    // The same summation order as force::pair_forces (block 0 into f and torque, every other
-    // block into its own buffer, added in block order), so that the trajectory is the same bits.
-    for (b, block) in blocks.iter_mut().enumerate() {
-        if b > 0 {
-            block.force.resize(n, [0.0; 3]);
-            block.torque.resize(n, [0.0; 3]);
-            block.force[block.touches.clone()].iter_mut().for_each(|v| *v = [0.0; 3]);
-            block.torque[block.touches.clone()].iter_mut().for_each(|v| *v = [0.0; 3]);
-        }
-        let (acc_f, acc_t): (&mut [Vec3], &mut [Vec3]) = if b == 0 { (&mut *f, &mut *torque) } else { (&mut block.force, &mut block.torque) };
-        for k in block.pairs.clone() {
-            let (i, j) = (pairs[k][0] as usize, pairs[k][1] as usize);
-            let (xi, xj) = (p.x[i], p.x[j]);
-            let delta = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
-            let rsq = delta[0] * delta[0] + delta[1] * delta[1] + delta[2] * delta[2];
-            let radsum = p.radius[i] + p.radius[j];
-            let hit = rsq < radsum * radsum;
-            active[k] = hit;
-            if !hit {
-                continue;
-            }
-            touched[k] = true;
-            let h = &mut history[k * stride..(k + 1) * stride];
-            let before = h[0];
-            let bodies = Bodies {
-                delta,
-                radius_i: p.radius[i],
-                radius_j: p.radius[j],
-                velocity_i: p.v[i],
-                velocity_j: p.v[j],
-                omega_i: p.omega[i],
-                omega_j: p.omega[j],
-            };
-            let fc = match pair_kinematics(&bodies) {
-                Some(kin) => {
-                    let fc = kernel.pair(p.kind[i], p.kind[j], &kin, &bodies, constants[k], dt, h, update);
-                    let other = (Other::Particle(p.kind[j]), Some(j));
-                    ledger.record(kernel, layout, i, p.kind[i], other, &kin, &fc, before, h, constants[k][2], [0.0; 3], update);
-                    fc
-                }
-                // Coincident centres: the NaN force::contact reports; the finiteness check names them.
-                None => ContactForces {
-                    force_i: [f64::NAN; 3],
-                    torque_i: [f64::NAN; 3],
-                    torque_j: [f64::NAN; 3],
-                    normal: eepa_law::NormalForce {
-                        force: f64::NAN,
-                        elastic_force: f64::NAN,
-                        adhesion: 0.0,
-                        stiffness: f64::NAN,
-                        damping: f64::NAN,
-                        branch: eepa_law::Branch::Separated,
-                    },
-                    sliding: false,
-                },
-            };
-            for d in 0..3 {
-                acc_f[i][d] += fc.force_i[d];
-                acc_t[i][d] += fc.torque_i[d];
-            }
-            for d in 0..3 {
-                acc_f[j][d] += -fc.force_i[d];
-                acc_t[j][d] += fc.torque_j[d];
-            }
-        }
-    }
-    for block in blocks.iter().skip(1) {
-        for q in block.touches.clone() {
-            for d in 0..3 {
-                f[q][d] += block.force[q][d];
-                torque[q][d] += block.torque[q][d];
-            }
-        }
-    }
-}
-
-/// What a wall loop does with each evaluated contact: `()` nothing (the ledger is off, the
-/// call compiles away), [`WallLedger`] records it.
-pub trait WallTally<K> {
-    #[allow(clippy::too_many_arguments)]
-    fn contact(&mut self, kernel: &K, i: usize, itype: u32, kin: &Kinematics, c: &ContactForces, before: f64, history: &[f64], radius: f64, wall_velocity: Vec3, update: bool);
-}
-
-impl<K> WallTally<K> for () {
-    #[inline(always)]
-    fn contact(&mut self, _: &K, _: usize, _: u32, _: &Kinematics, _: &ContactForces, _: f64, _: &[f64], _: f64, _: Vec3, _: bool) {}
-}
-
-/// The ledger, as a wall loop's tally.
-pub struct WallLedger<'a> {
+/// The ledger as a contact loop's tally (`force::Tally`): every evaluated contact, of the
+/// pair loop and of the wall loops, is split into the channels as it is added.
+pub struct LedgerTally<'a> {
     pub ledger: &'a mut Ledger,
     pub layout: Layout,
 }
 
-impl<K: ContactEnergy> WallTally<K> for WallLedger<'_> {
-    fn contact(&mut self, kernel: &K, i: usize, itype: u32, kin: &Kinematics, c: &ContactForces, before: f64, history: &[f64], radius: f64, wall_velocity: Vec3, update: bool) {
+impl<K: ContactEnergy> Tally<K> for LedgerTally<'_> {
+    const RECORDS: bool = true;
+    fn pair(&mut self, kernel: &K, i: usize, j: usize, itype: u32, jtype: u32, kin: &Kinematics, c: &ContactForces, before: f64, history: &[f64], radius: f64, update: bool) {
+        self.ledger.record(kernel, self.layout, i, itype, (Other::Particle(jtype), Some(j)), kin, c, before, history, radius, [0.0; 3], update);
+    }
+    fn wall(&mut self, kernel: &K, i: usize, itype: u32, kin: &Kinematics, c: &ContactForces, before: f64, history: &[f64], radius: f64, wall_velocity: Vec3, update: bool) {
         self.ledger.record(kernel, self.layout, i, itype, (Other::Wall, None), kin, c, before, history, radius, wall_velocity, update);
     }
 }
@@ -656,105 +552,70 @@ impl Ledger {
     }
 }
 
-/// Gravity fixes as (group bit, acceleration).
-fn gravity_of(engine: &Engine) -> Vec<(u32, Vec3)> {
-    engine.fixes.iter().filter_map(|f| f.as_any().downcast_ref::<Gravity>()).map(|g| (g.groupbit, g.acceleration)).collect()
-}
+impl Ledger {
+    /// Hook: the set-up's forces are computed. The powers become the start of the trapezoid;
+    /// the first set-up is the residual's zero; at a later one, whatever the deck changed since
+    /// the last step (velocities set, a wall removed with the energy stored in its contacts,
+    /// spheres inserted at set-up) is booked as `w_deck`, so the residual carries on.
+    /// `gravity`: the gravity fixes as (group bit, acceleration).
+    pub fn setup(&mut self, p: &Particles, gravity: &[(u32, Vec3)]) {
+        self.power = self.powers(p, gravity);
+        if !self.started {
+            self.tangential_origin = self.stored_tangential;
+            self.rolling_origin = self.stored_rolling;
+            self.started = true;
+        }
+        let now = self.balance(p).total();
+        match self.last_total {
+            Some(before) => self.deck += now - before,
+            None => self.baseline = now,
+        }
+        self.last_total = Some(self.balance(p).total());
+    }
 
-/// Hook: a force evaluation starts (before any force is added).
-pub fn begin_forces(engine: &mut Engine) {
-    let n = engine.scene.particles.len();
-    if let Some(ledger) = engine.scene.energy.as_deref_mut() {
-        ledger.begin_forces(n);
+    /// Hook: the step's final integration is done (full-step velocities): integrate the powers.
+    pub fn end_of_step(&mut self, p: &Particles, gravity: &[(u32, Vec3)], dt: f64) {
+        let now = self.powers(p, gravity);
+        for k in 0..NPOWER {
+            self.work[k] += 0.5 * dt * (self.power[k] + now[k]);
+        }
+        self.power = now;
+        self.last_total = Some(self.balance(p).total());
     }
-}
 
-/// Hook: the set-up's forces are computed. The powers become the start of the trapezoid; the
-/// first set-up is the residual's zero; at a later one, whatever the deck changed since the
-/// last step (velocities set, a wall removed with the energy stored in its contacts, spheres
-/// inserted at set-up) is booked as `w_deck`, so the residual carries on.
-pub fn setup(engine: &mut Engine) {
-    if engine.scene.energy.is_none() {
-        return;
+    /// Hook, after a neighbour rebuild: `before` is the kinetic energy before it, so the
+    /// change is what insertion (or the loss of particles) brought in.
+    pub fn rebuilt(&mut self, p: &Particles, before: f64) {
+        let (t, r) = kinetic_energy(p);
+        self.inserted += t + r - before;
     }
-    let gravity = gravity_of(engine);
-    let Some(ledger) = engine.scene.energy.as_deref_mut() else { return };
-    let p = &engine.scene.particles;
-    ledger.power = ledger.powers(p, &gravity);
-    if !ledger.started {
-        ledger.tangential_origin = ledger.stored_tangential;
-        ledger.rolling_origin = ledger.stored_rolling;
-        ledger.started = true;
-    }
-    let now = ledger.balance(p).total();
-    match ledger.last_total {
-        Some(before) => ledger.deck += now - before,
-        None => ledger.baseline = now,
-    }
-    ledger.last_total = Some(ledger.balance(p).total());
-}
 
-/// Hook: the step's final integration is done (full-step velocities): integrate the powers.
-pub fn end_of_step(engine: &mut Engine) {
-    if engine.scene.energy.is_none() {
-        return;
+    /// Hook: a thermo line was written at `step` (simulated time `time`, s); write the row.
+    pub fn write_row(&mut self, p: &Particles, step: u64, time: f64) -> Result<(), String> {
+        let b = self.balance(p);
+        let residual = b.total() - self.baseline;
+        let values = [
+            b.ke_translational,
+            b.ke_rotational,
+            b.stored_normal,
+            b.stored_tangential,
+            b.stored_rolling,
+            b.w_gravity,
+            b.w_walls,
+            b.w_inserted,
+            b.w_other,
+            b.w_deck,
+            b.d_damping,
+            b.d_plastic,
+            b.d_friction,
+            b.d_rolling,
+            residual,
+            b.scale(),
+        ];
+        let mut row = format!("{step},{time:e}");
+        for v in values {
+            row.push_str(&format!(",{v:e}"));
+        }
+        writeln!(self.out, "{row}").and_then(|_| self.out.flush()).map_err(|e| format!("energy file {}: {e}", self.path))
     }
-    let gravity = gravity_of(engine);
-    let dt = engine.settings.dt;
-    let Some(ledger) = engine.scene.energy.as_deref_mut() else { return };
-    let now = ledger.powers(&engine.scene.particles, &gravity);
-    for k in 0..NPOWER {
-        ledger.work[k] += 0.5 * dt * (ledger.power[k] + now[k]);
-    }
-    ledger.power = now;
-    ledger.last_total = Some(ledger.balance(&engine.scene.particles).total());
-}
-
-/// Hook, before a neighbour rebuild: the kinetic energy, to find what insertion (or the loss
-/// of particles) brings in.
-pub fn before_rebuild(engine: &Engine) -> Option<f64> {
-    engine.scene.energy.as_ref().map(|_| {
-        let (t, r) = kinetic_energy(&engine.scene.particles);
-        t + r
-    })
-}
-
-/// Hook, after a neighbour rebuild (with [`before_rebuild`]'s value).
-pub fn after_rebuild(engine: &mut Engine, before: Option<f64>) {
-    let Some(before) = before else { return };
-    let (t, r) = kinetic_energy(&engine.scene.particles);
-    if let Some(ledger) = engine.scene.energy.as_deref_mut() {
-        ledger.inserted += t + r - before;
-    }
-}
-
-/// Hook: a thermo line was written; write the ledger's row.
-pub fn write_row(engine: &mut Engine) -> Result<(), String> {
-    let (step, time) = (engine.step, engine.time());
-    let Some(ledger) = engine.scene.energy.as_deref_mut() else { return Ok(()) };
-    let b = ledger.balance(&engine.scene.particles);
-    let residual = b.total() - ledger.baseline;
-    let values = [
-        b.ke_translational,
-        b.ke_rotational,
-        b.stored_normal,
-        b.stored_tangential,
-        b.stored_rolling,
-        b.w_gravity,
-        b.w_walls,
-        b.w_inserted,
-        b.w_other,
-        b.w_deck,
-        b.d_damping,
-        b.d_plastic,
-        b.d_friction,
-        b.d_rolling,
-        residual,
-        b.scale(),
-    ];
-    let mut row = format!("{step},{time:e}");
-    for v in values {
-        row.push_str(&format!(",{v:e}"));
-    }
-    writeln!(ledger.out, "{row}").and_then(|_| ledger.out.flush()).map_err(|e| format!("energy file {}: {e}", ledger.path))
 }

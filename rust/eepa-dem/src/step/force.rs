@@ -12,17 +12,33 @@ use eepa_law::contact::{RollingKind, TangentialKind};
 use eepa_law::{pair_kinematics, with_shape, Bodies, ContactForces, Exponents, Kinematics, TangentialModel, Vec3};
 use rayon::prelude::*;
 
-use crate::scene::materials::{NormalLaws, ResolvedGran, Table};
+use crate::scene::materials::Table;
 use crate::step::batch;
-use crate::step::contacts::{PairContacts, PairOutput};
+use crate::step::contacts::{PairConstants, PairContacts, PairOutput};
 
+/// What a contact loop does with each evaluated contact besides adding its forces: `()`
+/// nothing (the calls compile away and the pair loop may run in parallel and batched), or
+/// the energy ledger's tally (`step::energy::LedgerTally`), which sees every contact in order.
+pub trait Tally<K> {
+    /// Whether the tally records anything (constant per type): the pair loop then runs
+    /// serially, one contact at a time.
+    const RECORDS: bool;
+    /// Pair (i, j) of types (itype, jtype) was evaluated; `before` is its first history double
+    /// before the evaluation, `history` the whole slice after it, `radius` R*.
+    #[allow(clippy::too_many_arguments)]
+    fn pair(&mut self, kernel: &K, i: usize, j: usize, itype: u32, jtype: u32, kin: &Kinematics, c: &ContactForces, before: f64, history: &[f64], radius: f64, update: bool);
+    /// Particle i's contact with a wall moving at `wall_velocity` was evaluated.
+    #[allow(clippy::too_many_arguments)]
+    fn wall(&mut self, kernel: &K, i: usize, itype: u32, kin: &Kinematics, c: &ContactForces, before: f64, history: &[f64], radius: f64, wall_velocity: Vec3, update: bool);
+}
 
-/// Target size of a block of the pair list (see [`pair_forces`]): large enough that a block
-/// pays for its buffers, small enough for two cores to share a 2,500-sphere packing.
-pub const BLOCK_PAIRS: usize = 1024;
-
-/// Per-pair constants cached at a neighbour build (see [`ContactKernel::pair_constants`]).
-pub type PairConstants = [f64; 4];
+impl<K> Tally<K> for () {
+    const RECORDS: bool = false;
+    #[inline(always)]
+    fn pair(&mut self, _: &K, _: usize, _: usize, _: u32, _: u32, _: &Kinematics, _: &ContactForces, _: f64, _: &[f64], _: f64, _: bool) {}
+    #[inline(always)]
+    fn wall(&mut self, _: &K, _: usize, _: u32, _: &Kinematics, _: &ContactForces, _: f64, _: &[f64], _: f64, _: Vec3, _: bool) {}
+}
 
 /// One contact model, for particle pairs and for a sphere against a wall.
 pub trait ContactKernel: Sync {
@@ -135,7 +151,6 @@ pub struct Edinburgh<'a, E, S> {
     pub params: &'a Table<native::EdinburghStiffness>,
     pub sub: SubTable<'a, S>,
     pub exponents: E,
-    pub wall: bool,
 }
 
 impl<E: Exponents + Sync, S: SubKinds> ContactKernel for Edinburgh<'_, E, S> {
@@ -344,7 +359,7 @@ macro_rules! with_kernel {
         match &resolved.normal {
             $crate::scene::materials::NormalLaws::Edinburgh { params, shape } => {
                 eepa_law::with_shape!(*shape, e => {
-                    let $k = $crate::step::force::Edinburgh { params, sub, exponents: e, wall: false };
+                    let $k = $crate::step::force::Edinburgh { params, sub, exponents: e };
                     $body
                 })
             }
@@ -439,9 +454,9 @@ fn touching_pairs(p: &ParticleView, pairs: &[[u32; 2]], active: &mut [bool], out
     out.truncate(n);
 }
 
-/// The contact of overlapping pair `pair` (both indices < the view's length).
+/// The contact of overlapping pair `pair` (both indices < the view's length), shown to `tally`.
 #[inline(always)]
-fn contact<K: ContactKernel>(kernel: &K, p: &ParticleView, pair: [u32; 2], constants: PairConstants, history: &mut [f64], dt: f64, update: bool) -> ContactForces {
+fn contact<K: ContactKernel, T: Tally<K>>(kernel: &K, p: &ParticleView, pair: [u32; 2], constants: PairConstants, history: &mut [f64], dt: f64, update: bool, tally: &mut T) -> ContactForces {
     let (i, j) = (pair[0] as usize, pair[1] as usize);
     let xi = p.x[i];
     let xj = p.x[j];
@@ -455,7 +470,12 @@ fn contact<K: ContactKernel>(kernel: &K, p: &ParticleView, pair: [u32; 2], const
         omega_j: p.omega[j],
     };
     match pair_kinematics(&bodies) {
-        Some(kin) => kernel.pair(p.kind[i], p.kind[j], &kin, &bodies, constants, dt, history, update),
+        Some(kin) => {
+            let before = history.first().copied().unwrap_or(0.0);
+            let c = kernel.pair(p.kind[i], p.kind[j], &kin, &bodies, constants, dt, history, update);
+            tally.pair(kernel, i, j, p.kind[i], p.kind[j], &kin, &c, before, history, constants[2], update);
+            c
+        }
         // Coincident centres: LIGGGHTS divides by r = 0. Report it as the NaN it is; the
         // step's finiteness check names the particles.
         None => ContactForces {
@@ -499,12 +519,13 @@ struct BlockWork<'a> {
 
 /// The contacts of one block, summed in ascending pair order into its accumulators.
 #[inline(always)]
-fn block_forces<K: ContactKernel>(kernel: &K, p: &ParticleView, n: usize, stride: usize, w: BlockWork, dt: f64, update: bool) {
+fn block_forces<K: ContactKernel, T: Tally<K>>(kernel: &K, p: &ParticleView, n: usize, stride: usize, w: BlockWork, dt: f64, update: bool, tally: &mut T) {
     let BlockWork { pairs, constants, history, touched, active, hits, force, torque } = w;
     let (force, torque) = (&mut force[..n], &mut torque[..n]);
     touching_pairs(p, pairs, active, hits);
     let mut scalar_from = 0;
-    if update && kernel.batched() {
+    // The batched form has no per-contact kinematics to show a tally: it runs untallied only.
+    if update && kernel.batched() && !T::RECORDS {
         // Two contacts at a time; in each particle's sums, contact k0 < k1 still comes first.
         let pairs_of_two = hits.chunks_exact(2);
         scalar_from = hits.len() - pairs_of_two.remainder().len();
@@ -536,7 +557,7 @@ fn block_forces<K: ContactKernel>(kernel: &K, p: &ParticleView, n: usize, stride
                         PairOutput { force: o.force_i[lane], torque_i: o.torque_i[lane], torque_j: o.torque_j[lane] }
                     }
                     None => {
-                        let fc = contact(kernel, p, pair, constants[k], &mut history[k * stride..(k + 1) * stride], dt, update);
+                        let fc = contact(kernel, p, pair, constants[k], &mut history[k * stride..(k + 1) * stride], dt, update, tally);
                         PairOutput { force: fc.force_i, torque_i: fc.torque_i, torque_j: fc.torque_j }
                     }
                 };
@@ -551,7 +572,7 @@ fn block_forces<K: ContactKernel>(kernel: &K, p: &ParticleView, n: usize, stride
         // One test for every array of the view (the pair list only holds valid indices).
         assert!(i < n && j < n);
         touched[k] = true;
-        let fc = contact(kernel, p, pair, constants[k], &mut history[k * stride..(k + 1) * stride], dt, update);
+        let fc = contact(kernel, p, pair, constants[k], &mut history[k * stride..(k + 1) * stride], dt, update, tally);
         add_pair(force, torque, i, j, &PairOutput { force: fc.force_i, torque_i: fc.torque_i, torque_j: fc.torque_j });
     }
 }
@@ -575,13 +596,14 @@ fn add_pair(force: &mut [Vec3], torque: &mut [Vec3], i: usize, j: usize, o: &Pai
 /// first in a step).
 ///
 /// The summation order is fixed by the pair list alone, never by the thread count, so every
-/// thread count gives the same bits: the list is cut into blocks of about [`BLOCK_PAIRS`]
+/// thread count gives the same bits: the list is cut into blocks of about [`BLOCK_PAIRS`](crate::step::contacts::BLOCK_PAIRS)
 /// pairs ([`PairContacts::blocks`]); block 0 sums into `f` and `torque` directly, every other
 /// block into its own buffer (zeroed over the particles it touches), in ascending pair order;
 /// the buffers are then added to `f` and `torque` in block order. Blocks run in parallel when
-/// rayon has more than one thread; a deck of fewer than [`BLOCK_PAIRS`] pairs has one block
-/// and LIGGGHTS' own order (each particle's pairs in list order).
-pub fn pair_forces<K: ContactKernel>(kernel: &K, p: ParticleView, contacts: &mut PairContacts, f: &mut [Vec3], torque: &mut [Vec3], dt: f64, update: bool) {
+/// rayon has more than one thread and the tally records nothing; a deck of fewer than
+/// [`BLOCK_PAIRS`](crate::step::contacts::BLOCK_PAIRS) pairs has one block and LIGGGHTS' own order (each particle's pairs in list
+/// order). A recording `tally` (the energy ledger) sees every contact, block by block in order.
+pub fn pair_forces<K: ContactKernel, T: Tally<K>>(kernel: &K, p: ParticleView, contacts: &mut PairContacts, f: &mut [Vec3], torque: &mut [Vec3], dt: f64, update: bool, tally: &mut T) {
     let (p, n) = p.trimmed();
     let stride = contacts.stride;
     let PairContacts { pairs, constants, history, touched, active, blocks, .. } = contacts;
@@ -614,11 +636,11 @@ pub fn pair_forces<K: ContactKernel>(kernel: &K, p: ParticleView, contacts: &mut
             work.push(BlockWork { pairs: bp, constants: bc, history: bh, touched: bt, active: ba, hits: &mut block.hits, force, torque });
         }
     }
-    if work.len() > 1 && rayon::current_num_threads() > 1 {
-        work.into_par_iter().for_each(|w| block_forces(kernel, &p, n, stride, w, dt, update));
+    if !T::RECORDS && work.len() > 1 && rayon::current_num_threads() > 1 {
+        work.into_par_iter().for_each(|w| block_forces(kernel, &p, n, stride, w, dt, update, &mut ()));
     } else {
         for w in work {
-            block_forces(kernel, &p, n, stride, w, dt, update);
+            block_forces(kernel, &p, n, stride, w, dt, update, tally);
         }
     }
     for block in blocks.iter().skip(1) {
@@ -632,7 +654,3 @@ pub fn pair_forces<K: ContactKernel>(kernel: &K, p: ParticleView, contacts: &mut
     }
 }
 
-/// The normal-law table of a resolved style, for time-step estimates.
-pub fn normal_laws(law: &ResolvedGran) -> &NormalLaws {
-    &law.normal
-}

@@ -1,31 +1,78 @@
-//! A run, step by step, in LIGGGHTS' order (verlet.cpp):
+//! One time step, in LIGGGHTS' order (verlet.cpp), over the parts of the engine it needs
+//! ([`World`]: the scene, the fixes, the step's own state, the settings, the screen and log):
 //!
-//! set-up: resolve the contact laws, check the time step, build the neighbour lists, compute
-//! the forces without advancing any shear history, write thermo and dumps;
-//! then each step: `initial_integrate` → neighbour rebuild if any particle moved more than
-//! half the skin (or a fix asks) → clear forces → `pre_force` → pair forces → `post_force`
-//! (gravity, walls, in deck order) → `final_integrate` → `end_of_step` → finiteness check →
-//! output.
+//! set-up ([`setup`]): resolve the contact laws, check the time step, build the neighbour
+//! lists, compute the forces without advancing any shear history;
+//! each step ([`advance`], then [`check`]): `initial_integrate` → neighbour rebuild if any
+//! particle moved more than half the skin (or a fix asks) → clear forces → `pre_force` → pair
+//! forces → `post_force` (gravity, walls, in deck order) → `final_integrate`; the engine then
+//! runs `end_of_step` (fixes that ask the deck for values) and the checks (finiteness,
+//! stability).
+//!
+//! The step knows nothing of the deck or of what is written: the engine (`crate::engine`)
+//! drives runs, thermo output and dumps.
 
 pub mod batch;
 pub mod contacts;
 pub mod energy;
+pub mod fix;
+pub mod fixes;
 pub mod force;
 pub mod integrate;
 pub mod neighbour;
 pub mod stability;
 pub mod timestep;
+pub mod walls;
 
 use std::time::Instant;
 
 use eepa_law::Vec3;
 
-use crate::engine::{Engine, VariableReader};
-use crate::scene::fixes::{DeckAnswer, DeckRequest, FixContext};
+use crate::console::Output;
 use crate::scene::materials::{MaterialContext, ResolvedGran};
+use crate::scene::Scene;
 use contacts::PairContacts;
+use energy::Ledger;
+use fix::{Fix, FixContext};
 use force::ParticleView;
 use neighbour::RebuildTrigger;
+
+/// Global settings from set-up commands.
+#[derive(Clone, Debug)]
+pub struct Settings {
+    /// Time step, s.
+    pub dt: f64,
+    /// Neighbour skin, m (LAMMPS' SI default 0.001).
+    pub skin: f64,
+    /// `neigh_modify delay N`.
+    pub neigh_delay: u64,
+    /// `neigh_modify every N`.
+    pub neigh_every: u64,
+    /// `neigh_modify check yes|no`.
+    pub neigh_check: bool,
+    pub atom_style: bool,
+    pub units: bool,
+    /// `atom_modify sort N BINSIZE`: sort the particles every N steps (0: never), in bins of
+    /// BINSIZE m (0: half the neighbour cutoff). LIGGGHTS' default: 1000, 0.
+    pub sort_every: u64,
+    pub sort_binsize: f64,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            dt: 1e-5,
+            skin: 0.001,
+            neigh_delay: 10,
+            neigh_every: 1,
+            neigh_check: true,
+            atom_style: false,
+            units: false,
+            sort_every: 1000,
+            sort_binsize: 0.0,
+        }
+    }
+}
 
 /// Run-time state carried between steps and runs.
 #[derive(Debug, Default)]
@@ -48,102 +95,76 @@ pub struct StepState {
     pub sort_bins: Option<SortBins>,
     /// The instability detector's margin (stability.rs).
     pub stability: stability::Monitor,
+    /// Wall-clock start of the current run (thermo `cpu`; the detector's run identity).
+    pub run_started: Option<Instant>,
+    /// The energy ledger (`eepa-dem -energy FILE`), fed by the pair and wall loops.
+    pub energy: Option<Box<Ledger>>,
 }
 
-/// `run N [upto] [pre yes|no] [post yes|no]`.
-#[derive(Clone, Copy, Debug)]
-pub struct RunOptions {
-    pub steps: u64,
-    pub upto: bool,
-    pub pre: bool,
-    pub post: bool,
+/// The parts of the engine a step works on, lent for one call.
+pub struct World<'a> {
+    pub scene: &'a mut Scene,
+    pub fixes: &'a mut [Box<dyn Fix>],
+    pub state: &'a mut StepState,
+    pub settings: &'a Settings,
+    pub out: &'a mut Output,
+    /// Current step number.
+    pub step: u64,
+    /// `thermo_modify lost ignore`: particles that leave the box are dropped, not an error.
+    pub lost_ignore: bool,
 }
 
-/// Call `hook` on every fix in deck order.
-fn each_fix(engine: &mut Engine, update: bool, mut hook: impl FnMut(&mut dyn crate::scene::fixes::Fix, &mut FixContext)) {
-    let Engine { fixes, scene, settings, step, out, .. } = engine;
-    let mut ctx = FixContext { scene, out, dt: settings.dt, step: *step, skin: settings.skin, update };
-    for f in fixes.iter_mut() {
-        hook(f.as_mut(), &mut ctx);
+impl World<'_> {
+    /// Call `hook` on every fix in deck order.
+    fn each_fix(&mut self, update: bool, mut hook: impl FnMut(&mut dyn Fix, &mut FixContext)) {
+        let _ = self.each_fix_result(update, |f, ctx| {
+            hook(f, ctx);
+            Ok(())
+        });
     }
-}
 
-fn each_fix_result(
-    engine: &mut Engine,
-    update: bool,
-    mut hook: impl FnMut(&mut dyn crate::scene::fixes::Fix, &mut FixContext) -> Result<(), String>,
-) -> Result<(), String> {
-    let Engine { fixes, scene, settings, step, out, .. } = engine;
-    let mut ctx = FixContext { scene, out, dt: settings.dt, step: *step, skin: settings.skin, update };
-    for f in fixes.iter_mut() {
-        hook(f.as_mut(), &mut ctx)?;
-    }
-    Ok(())
-}
-
-/// Answer what fix `k` asks of the deck (see [`DeckRequest`]).
-fn answer(engine: &Engine, requests: &[DeckRequest], vars: Option<VariableReader>) -> Result<Vec<DeckAnswer>, String> {
-    let no_deck = || "this needs the deck's variables, which are not available here".to_string();
-    requests
-        .iter()
-        .map(|r| match r {
-            DeckRequest::Substitute(text) => Ok(DeckAnswer::Text(vars.ok_or_else(no_deck)?.substitute(engine, text)?)),
-            DeckRequest::Value(reference) => {
-                let value = match reference.get(..2) {
-                    Some("v_") => vars.ok_or_else(no_deck)?.equal(engine, &reference[2..])?,
-                    Some("c_") => engine.reference_value(reference, 'c')?,
-                    Some("f_") => engine.reference_value(reference, 'f')?,
-                    _ => return Err(format!("'{reference}' is not a c_, f_ or v_ reference")),
-                };
-                Ok(DeckAnswer::Number(value))
-            }
-        })
-        .collect()
-}
-
-/// LIGGGHTS' `modify->end_of_step` (or, with `setup`, the part of `modify->setup` that
-/// samples: fix ave/time): each fix in deck order runs its own hook, then gets what it asked
-/// the deck for, before the next fix runs.
-fn end_of_step(engine: &mut Engine, vars: Option<VariableReader>, setup: bool) -> Result<(), String> {
-    let step = engine.step;
-    for k in 0..engine.fixes.len() {
-        if !setup {
-            let Engine { fixes, scene, settings, out, .. } = &mut *engine;
-            let mut ctx = FixContext { scene, out, dt: settings.dt, step, skin: settings.skin, update: true };
-            fixes[k].end_of_step(&mut ctx)?;
+    fn each_fix_result(&mut self, update: bool, mut hook: impl FnMut(&mut dyn Fix, &mut FixContext) -> Result<(), String>) -> Result<(), String> {
+        let World { scene, fixes, state, settings, out, step, .. } = self;
+        let mut ctx = FixContext { scene, out, energy: state.energy.as_deref_mut(), dt: settings.dt, step: *step, skin: settings.skin, update };
+        for f in fixes.iter_mut() {
+            hook(f.as_mut(), &mut ctx)?;
         }
-        let requests = engine.fixes[k].deck_requests(step, setup);
-        if requests.is_empty() {
-            continue;
-        }
-        let answers = answer(engine, &requests, vars).map_err(|e| format!("fix {}: {e}", engine.fixes[k].id()))?;
-        let Engine { fixes, scene, settings, out, .. } = &mut *engine;
-        let mut ctx = FixContext { scene, out, dt: settings.dt, step, skin: settings.skin, update: !setup };
-        fixes[k].deck_answers(step, answers, &mut ctx)?;
+        Ok(())
     }
-    Ok(())
+
+    /// Call `hook` on fix `k` alone (the engine's `end_of_step`, fix by fix).
+    pub fn fix_hook<T>(&mut self, k: usize, update: bool, hook: impl FnOnce(&mut dyn Fix, &mut FixContext) -> T) -> T {
+        let World { scene, fixes, state, settings, out, step, .. } = self;
+        let mut ctx = FixContext { scene, out, energy: state.energy.as_deref_mut(), dt: settings.dt, step: *step, skin: settings.skin, update };
+        hook(fixes[k].as_mut(), &mut ctx)
+    }
+
+    /// The gravity fixes as (group bit, acceleration), for the energy ledger.
+    fn gravity(&self) -> Vec<(u32, Vec3)> {
+        fixes::gravity_of(self.fixes)
+    }
 }
 
 /// Resolve the pair style against the properties.
-fn resolve_pair(engine: &mut Engine) -> Result<(), String> {
-    let Some(spec) = engine.scene.pair_style.clone() else {
-        engine.state.law = None;
+fn resolve_pair(w: &mut World) -> Result<(), String> {
+    let Some(spec) = w.scene.pair_style.clone() else {
+        w.state.law = None;
         return Ok(());
     };
-    if !engine.scene.pair_coeff {
+    if !w.scene.pair_coeff {
         return Err("all pair coeffs are not set: add 'pair_coeff * *'".into());
     }
-    let domain = engine.scene.domain()?;
-    let ctx = MaterialContext { properties: &engine.scene.properties, ntypes: domain.ntypes, hard_particles: engine.scene.hard_particles };
+    let domain = w.scene.domain()?;
+    let ctx = MaterialContext { properties: &w.scene.properties, ntypes: domain.ntypes, hard_particles: w.scene.hard_particles };
     let law = ResolvedGran::resolve(&spec, &ctx, None, "pair_style gran")?;
     let stride = law.history_len.max(1);
-    if engine.state.contacts.stride != stride {
-        engine.state.contacts.clear(stride);
-        engine.state.force_rebuild = true;
+    if w.state.contacts.stride != stride {
+        w.state.contacts.clear(stride);
+        w.state.force_rebuild = true;
     }
-    engine.state.law = Some(law);
+    w.state.law = Some(law);
     // The cached per-pair constants belong to the previous law.
-    engine.state.contacts.constants.clear();
+    w.state.contacts.constants.clear();
     Ok(())
 }
 
@@ -167,28 +188,28 @@ impl SortBins {
 
 /// The granular neighbour cutoff (Neighbor::cutneighmax): twice the largest radius, of the
 /// particles and of those fixes will insert (PairGran::init_one), plus the skin.
-fn neighbour_cutoff(engine: &Engine) -> f64 {
-    let future = engine.fixes.iter().map(|f| f.insertion_radius()).fold(0.0, f64::max);
-    2.0 * engine.scene.particles.max_radius().max(future) + engine.settings.skin
+fn neighbour_cutoff(w: &World) -> f64 {
+    let future = w.fixes.iter().map(|f| f.insertion_radius()).fold(0.0, f64::max);
+    2.0 * w.scene.particles.max_radius().max(future) + w.settings.skin
 }
 
 /// LIGGGHTS' Atom::sort: order the particles by spatial bin (z, then y, then x), keeping the
 /// order within a bin, every `atom_modify sort` steps and at each run's set-up. The order
 /// matters beyond memory locality: it decides each pair's orientation, and LIGGGHTS flips
 /// the sign of some history values when the orientation changes (see `PairContacts::rebuild`).
-fn sort_particles(engine: &mut Engine) {
-    let every = engine.settings.sort_every;
-    engine.state.next_sort = (engine.step / every) * every + every;
-    let Some(domain) = engine.scene.domain.as_ref() else { return };
-    if domain.shrink_wrapped() || engine.state.sort_bins.is_none() {
-        let binsize = if engine.settings.sort_binsize > 0.0 { engine.settings.sort_binsize } else { 0.5 * neighbour_cutoff(engine) };
-        engine.state.sort_bins = Some(SortBins::new(domain, binsize));
+fn sort_particles(w: &mut World) {
+    let every = w.settings.sort_every;
+    w.state.next_sort = (w.step / every) * every + every;
+    let Some(domain) = w.scene.domain.as_ref() else { return };
+    if domain.shrink_wrapped() || w.state.sort_bins.is_none() {
+        let binsize = if w.settings.sort_binsize > 0.0 { w.settings.sort_binsize } else { 0.5 * neighbour_cutoff(w) };
+        w.state.sort_bins = Some(SortBins::new(domain, binsize));
     }
-    let Some(bins) = engine.state.sort_bins else { return };
+    let Some(bins) = w.state.sort_bins else { return };
     if bins.n[0] * bins.n[1] * bins.n[2] == 1 {
         return;
     }
-    let x = &engine.scene.particles.x;
+    let x = &w.scene.particles.x;
     let bin_of = |p: &Vec3| -> usize {
         let c = [0, 1, 2].map(|d| {
             let k = ((p[d] - bins.lo[d]) * bins.inv[d]) as i64;
@@ -203,8 +224,8 @@ fn sort_particles(engine: &mut Engine) {
         return;
     }
     let order: Vec<usize> = keyed.into_iter().map(|(_, i)| i).collect();
-    engine.scene.particles.reorder(&order);
-    for f in engine.fixes.iter_mut() {
+    w.scene.particles.reorder(&order);
+    for f in w.fixes.iter_mut() {
         f.particles_removed(&order);
     }
 }
@@ -222,29 +243,29 @@ enum Sort {
 /// `pre_exchange` (particle insertion); the box is shrink-wrapped; particles beyond fixed
 /// boundaries are lost (Comm::exchange); the particles are sorted when due; then the lists
 /// are built and history carried over.
-fn rebuild(engine: &mut Engine, when: Sort) -> Result<(), String> {
+fn rebuild(w: &mut World, when: Sort) -> Result<(), String> {
     if when == Sort::Step {
         let mut added = false;
-        each_fix_result(engine, true, |f, ctx| {
+        w.each_fix_result(true, |f, ctx| {
             added |= f.pre_exchange(ctx)?;
             Ok(())
         })?;
         if added {
             // The new particles have no partners yet: the list below finds them.
-            engine.state.contacts.constants.clear();
+            w.state.contacts.constants.clear();
         }
     }
-    let order = match engine.scene.domain.as_mut() {
+    let order = match w.scene.domain.as_mut() {
         Some(d) => {
-            d.reset(&engine.scene.particles.x);
-            d.exchange_order(&engine.scene.particles.x)
+            d.reset(&w.scene.particles.x);
+            d.exchange_order(&w.scene.particles.x)
         }
         None => None,
     };
     if let Some(kept) = order {
-        let before = engine.scene.particles.len();
-        if !engine.thermo.lost_ignore {
-            let p = &engine.scene.particles;
+        let before = w.scene.particles.len();
+        if !w.lost_ignore {
+            let p = &w.scene.particles;
             let mut in_order = vec![false; before];
             kept.iter().for_each(|&i| in_order[i] = true);
             let i = (0..before).find(|&i| !in_order[i]).unwrap_or(0);
@@ -255,21 +276,21 @@ fn rebuild(engine: &mut Engine, when: Sort) -> Result<(), String> {
                 p.x[i][0],
                 p.x[i][1],
                 p.x[i][2],
-                engine.step
+                w.step
             ));
         }
-        engine.scene.particles.reorder(&kept);
-        for f in engine.fixes.iter_mut() {
+        w.scene.particles.reorder(&kept);
+        for f in w.fixes.iter_mut() {
             f.particles_removed(&kept);
         }
     }
-    let sort_due = engine.settings.sort_every > 0 && (when == Sort::Setup || engine.step >= engine.state.next_sort);
+    let sort_due = w.settings.sort_every > 0 && (when == Sort::Setup || w.step >= w.state.next_sort);
     if sort_due {
-        sort_particles(engine);
+        sort_particles(w);
     }
-    let flip = engine.state.law.as_ref().map(|l| l.flip_on_swap()).unwrap_or_default();
-    let p = &engine.scene.particles;
-    let skin = engine.settings.skin;
+    let flip = w.state.law.as_ref().map(|l| l.flip_on_swap()).unwrap_or_default();
+    let p = &w.scene.particles;
+    let skin = w.settings.skin;
     let pairs = neighbour::build_pairs(&p.x, &p.radius, skin);
     let x = &p.x;
     let r = &p.radius;
@@ -278,105 +299,79 @@ fn rebuild(engine: &mut Engine, when: Sort) -> Result<(), String> {
         let radsum = r[i] + r[j];
         d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < radsum * radsum
     };
-    let old_ids = std::mem::take(&mut engine.state.ids_at_build);
-    engine.state.contacts.rebuild(pairs, &p.id, &old_ids, p.len(), &flip, touching);
-    engine.state.ids_at_build = p.id.clone();
-    engine.state.trigger.store(&p.x, skin);
-    engine.state.ago = 0;
-    engine.state.builds += 1;
-    engine.state.force_rebuild = false;
-    each_fix(engine, true, |f, ctx| f.post_rebuild(ctx));
+    let old_ids = std::mem::take(&mut w.state.ids_at_build);
+    w.state.contacts.rebuild(pairs, &p.id, &old_ids, p.len(), &flip, touching);
+    w.state.ids_at_build = p.id.clone();
+    w.state.trigger.store(&p.x, skin);
+    w.state.ago = 0;
+    w.state.builds += 1;
+    w.state.force_rebuild = false;
+    w.each_fix(true, |f, ctx| f.post_rebuild(ctx));
     Ok(())
 }
 
 /// Clear forces, then pre_force, pair forces, post_force.
-fn compute_forces(engine: &mut Engine, update: bool) {
+fn compute_forces(w: &mut World, update: bool) {
     {
-        let p = &mut engine.scene.particles;
+        let p = &mut w.scene.particles;
         p.f.iter_mut().for_each(|f| *f = [0.0; 3]);
         p.torque.iter_mut().for_each(|t| *t = [0.0; 3]);
     }
-    each_fix(engine, update, |f, ctx| f.pre_force(ctx));
-    energy::begin_forces(engine);
-    if let Some(law) = engine.state.law.as_ref() {
-        let crate::scene::particles::Particles { kind, x, v, omega, radius, mass, f, torque, .. } = &mut engine.scene.particles;
+    w.each_fix(update, |f, ctx| f.pre_force(ctx));
+    let n = w.scene.particles.len();
+    if let Some(ledger) = w.state.energy.as_deref_mut() {
+        ledger.begin_forces(n);
+    }
+    if let Some(law) = w.state.law.as_ref() {
+        let crate::scene::particles::Particles { kind, x, v, omega, radius, mass, f, torque, .. } = &mut w.scene.particles;
         let view = ParticleView { kind, x, v, omega, radius, mass };
-        let contacts = &mut engine.state.contacts;
-        let ledger = engine.scene.energy.as_deref_mut();
-        let dt = engine.settings.dt;
-        match ledger {
-            // Energy bookkeeping: its own serial copy of the pair loop (same forces, same
-            // order), over the kernels as the table gives them.
+        let contacts = &mut w.state.contacts;
+        let dt = w.settings.dt;
+        match w.state.energy.as_deref_mut() {
+            // Energy bookkeeping: the same loop with the ledger as its tally (serial, over the
+            // kernels as the table gives them; the same forces in the same order).
             Some(ledger) => crate::with_kernel!(law, k => {
                 if contacts.constants.len() != contacts.pairs.len() {
                     force::pair_constants(&k, view, contacts);
                 }
-                energy::pair_forces(&k, energy::Layout::of(law), view, contacts, f, torque, dt, update, ledger)
+                let mut tally = energy::LedgerTally { ledger, layout: energy::Layout::of(law) };
+                force::pair_forces(&k, view, contacts, f, torque, dt, update, &mut tally)
             }),
             None => crate::with_kernel!(typed law, k => {
                 if contacts.constants.len() != contacts.pairs.len() {
                     force::pair_constants(&k, view, contacts);
                 }
-                force::pair_forces(&k, view, contacts, f, torque, dt, update)
+                force::pair_forces(&k, view, contacts, f, torque, dt, update, &mut ())
             }),
         }
     }
-    each_fix(engine, update, |f, ctx| f.post_force(ctx));
+    w.each_fix(update, |f, ctx| f.post_force(ctx));
 }
 
-/// Set-up of a run (LIGGGHTS' `lmp->init()` + `Verlet::setup`): resolve the contact laws,
-/// initialise the fixes, check the time step, build the lists, compute the forces without
-/// advancing shear histories, and let the fixes that sample at set-up sample.
-fn setup(engine: &mut Engine, vars: Option<VariableReader>) -> Result<(), String> {
-    engine.scene.domain()?;
-    // Restart states not claimed by a re-created fix by now are dropped (restart_deallocate).
-    engine.restart_states.clear();
-    resolve_pair(engine)?;
-    each_fix_result(engine, false, |f, ctx| f.init(ctx))?;
-    for w in timestep::check(engine) {
-        engine.out.warning(&w);
+/// Set-up of a run (LIGGGHTS' `lmp->init()` + `Verlet::setup`, up to the sampling fixes,
+/// which the engine runs): resolve the contact laws, initialise the fixes, check the time
+/// step, build the lists, compute the forces without advancing shear histories.
+pub fn setup(w: &mut World) -> Result<(), String> {
+    w.scene.domain()?;
+    resolve_pair(w)?;
+    w.each_fix_result(false, |f, ctx| f.init(ctx))?;
+    for warning in timestep::check(w.scene, w.state.law.as_ref(), w.fixes, w.settings.dt) {
+        w.out.warning(&warning);
     }
     // Atom::setup: the sort bins follow the box and the cutoff of this run.
-    engine.state.sort_bins = None;
-    rebuild(engine, Sort::Setup)?;
-    compute_forces(engine, false);
-    energy::setup(engine);
-    engine.has_run = true;
-    engine.fixes_changed = false;
-    check_finite(engine)?;
-    end_of_step(engine, vars, true)
-}
-
-fn thermo_line(engine: &Engine, vars: Option<VariableReader>) -> Result<String, String> {
-    let values = engine
-        .thermo
-        .keywords
-        .iter()
-        .map(|k| engine.thermo_value(k, vars))
-        .collect::<Result<Vec<_>, _>>()?;
-    engine.thermo.line(&values)
-}
-
-fn write_dumps(engine: &mut Engine, setup: bool) -> Result<(), String> {
-    let step = engine.step;
-    for k in 0..engine.dumps.len() {
-        if !engine.dumps[k].due(step, setup) {
-            continue;
-        }
-        let mut computed = Vec::new();
-        for (cid, col) in engine.dumps[k].compute_columns() {
-            let c = engine.computes.iter().find(|c| c.id() == cid).ok_or_else(|| format!("dump {}: compute '{cid}' does not exist", engine.dumps[k].id))?;
-            computed.push(c.peratom(engine, col)?);
-        }
-        let Engine { dumps, scene, .. } = &mut *engine;
-        dumps[k].write(scene, step, &computed)?;
+    w.state.sort_bins = None;
+    rebuild(w, Sort::Setup)?;
+    compute_forces(w, false);
+    let gravity = w.gravity();
+    if let Some(ledger) = w.state.energy.as_deref_mut() {
+        ledger.setup(&w.scene.particles, &gravity);
     }
-    Ok(())
+    check_finite(w)
 }
 
 /// The first non-finite position or force, as an error naming step, particles and quantity.
-fn check_finite(engine: &Engine) -> Result<(), String> {
-    let p = &engine.scene.particles;
+fn check_finite(w: &World) -> Result<(), String> {
+    let p = &w.scene.particles;
     // One cheap pass in the common case: x · 0 is 0 for a finite x and NaN otherwise, so the
     // sum below is non-zero (NaN) if anything is not finite. Four independent partial sums
     // let the compiler use vector instructions (one running sum could not be reordered).
@@ -401,7 +396,7 @@ fn check_finite(engine: &Engine) -> Result<(), String> {
         if let Some(i) = values.iter().position(bad) {
             let v = values[i];
             let mut partners = Vec::new();
-            let c = &engine.state.contacts;
+            let c = &w.state.contacts;
             if i + 1 < c.incidence_start.len() {
                 // A non-finite contact force reaches both of its spheres: the partners are the
                 // spheres i touches whose force or torque is not finite either.
@@ -420,116 +415,59 @@ fn check_finite(engine: &Engine) -> Result<(), String> {
             };
             return Err(format!(
                 "non-finite {what} at step {}: atom {} has {what} ({}, {}, {}){from}; the run stops here",
-                engine.step, p.id[i], v[0], v[1], v[2]
+                w.step, p.id[i], v[0], v[1], v[2]
             ));
         }
     }
     Ok(())
 }
 
-/// `run`. With `pre no` after a first run, nothing is set up (LIGGGHTS only sets up its
-/// output then): the forces, lists and fix states of the last step carry on. If atoms or
-/// fixes changed since the last set-up, a `pre no` run sets up anyway, with a warning.
-pub fn run(engine: &mut Engine, opts: RunOptions, vars: Option<VariableReader>) -> Result<(), String> {
-    let stale = engine.fixes_changed || engine.state.force_rebuild;
-    let full = opts.pre || !engine.has_run || stale;
-    if !opts.pre && engine.has_run && stale {
-        engine.out.warning("run pre no after fixes or atoms changed: setting up the run anyway");
+/// One time step up to `final_integrate` (step number `w.step`, already advanced by the
+/// engine); the engine then runs `end_of_step` and [`check`].
+pub fn advance(w: &mut World) -> Result<(), String> {
+    w.each_fix(true, |f, ctx| f.initial_integrate(ctx));
+    w.state.ago += 1;
+    let ago = w.state.ago;
+    let mut rebuild_now = w.state.force_rebuild;
+    if !rebuild_now {
+        let World { scene, fixes, state, settings, out, step, .. } = &mut *w;
+        let ctx = FixContext { scene, out, energy: state.energy.as_deref_mut(), dt: settings.dt, step: *step, skin: settings.skin, update: true };
+        rebuild_now = fixes.iter().any(|f| f.wants_rebuild(&ctx));
     }
-    if full {
-        engine.out.line("Setting up run ...");
-        setup(engine, vars)?;
+    let s = w.settings;
+    if !rebuild_now && ago >= s.neigh_delay && ago % s.neigh_every == 0 {
+        rebuild_now = !s.neigh_check || w.state.trigger.moved_too_far(&w.scene.particles.x);
     }
-    engine.run_started = Some(Instant::now());
-    engine.state.builds = 0;
-    let start_step = engine.step;
-    let last = start_step + opts.steps;
-    engine.out.line(&engine.thermo.header());
-    let line = thermo_line(engine, vars)?;
-    engine.out.line(&line);
-    energy::write_row(engine)?;
-    write_dumps(engine, true)?;
-
-    let started = Instant::now();
-    let result = (|| -> Result<(), String> {
-        while engine.step < last {
-            one_step(engine, vars)?;
-            if engine.thermo.every > 0 && engine.step % engine.thermo.every == 0 || engine.step == last {
-                let line = thermo_line(engine, vars)?;
-                engine.out.line(&line);
-                energy::write_row(engine)?;
-            }
-            write_dumps(engine, false)?;
-            let (step, time, n) = (engine.step, engine.time(), engine.scene.particles.len());
-            if let Some(p) = engine.out.progress.as_mut() {
-                p.step(step, time, n);
-            }
-            crate::signal::check(engine.step)?;
+    if rebuild_now {
+        let kinetic = w.state.energy.as_ref().map(|_| {
+            let (t, r) = energy::kinetic_energy(&w.scene.particles);
+            t + r
+        });
+        rebuild(w, Sort::Step)?;
+        if let (Some(ledger), Some(before)) = (w.state.energy.as_deref_mut(), kinetic) {
+            ledger.rebuilt(&w.scene.particles, before);
         }
-        Ok(())
-    })();
-    engine.out.flush();
-    result?;
-    // Finish::end: the loop summary always, the statistics only with `post yes`.
-    let elapsed = started.elapsed().as_secs_f64();
-    engine.out.line(&format!(
-        "Loop time of {} on 1 procs for {} steps with {} atoms, finish time {}",
-        crate::output::cformat::format_g(elapsed, 6),
-        opts.steps,
-        engine.scene.particles.len(),
-        ctime_now()
-    ));
-    if opts.post {
-        engine.out.line(&format!("Total # of neighbors = {}", engine.state.contacts.pairs.len()));
-        engine.out.line(&format!("Particle-particle contacts = {}", engine.state.contacts.active_count()));
-        engine.out.line(&format!("Neighbor list builds = {}", engine.state.builds));
-        engine.out.line("");
     }
-    engine.out.flush();
+    compute_forces(w, true);
+    w.each_fix(true, |f, ctx| f.final_integrate(ctx));
+    let gravity = w.gravity();
+    if let Some(ledger) = w.state.energy.as_deref_mut() {
+        ledger.end_of_step(&w.scene.particles, &gravity, w.settings.dt);
+    }
     Ok(())
 }
 
-/// The local time as C's `ctime` prints it (without the newline), for the loop summary.
-fn ctime_now() -> String {
-    let mut buf = [0 as libc::c_char; 64];
-    // SAFETY: `time` accepts a null pointer; `localtime_r` writes into the `tm` we own;
-    // `strftime` writes at most `buf.len()` bytes, NUL-terminated, into `buf`.
-    unsafe {
-        let now = libc::time(std::ptr::null_mut());
-        let mut tm: libc::tm = std::mem::zeroed();
-        if libc::localtime_r(&now, &mut tm).is_null() {
-            return String::new();
-        }
-        let n = libc::strftime(buf.as_mut_ptr(), buf.len(), c"%a %b %e %H:%M:%S %Y".as_ptr(), &tm);
-        String::from_utf8_lossy(std::slice::from_raw_parts(buf.as_ptr() as *const u8, n)).into_owned()
-    }
-}
-
-/// One time step.
-pub fn one_step(engine: &mut Engine, vars: Option<VariableReader>) -> Result<(), String> {
-    engine.step += 1;
-    each_fix(engine, true, |f, ctx| f.initial_integrate(ctx));
-    engine.state.ago += 1;
-    let ago = engine.state.ago;
-    let mut rebuild_now = engine.state.force_rebuild;
-    if !rebuild_now {
-        let Engine { fixes, scene, settings, step, out, .. } = &mut *engine;
-        let ctx = FixContext { scene, out, dt: settings.dt, step: *step, skin: settings.skin, update: true };
-        rebuild_now = fixes.iter().any(|f| f.wants_rebuild(&ctx));
-    }
-    let s = &engine.settings;
-    if !rebuild_now && ago >= s.neigh_delay && ago % s.neigh_every == 0 {
-        rebuild_now = !s.neigh_check || engine.state.trigger.moved_too_far(&engine.scene.particles.x);
-    }
-    if rebuild_now {
-        let kinetic = energy::before_rebuild(engine);
-        rebuild(engine, Sort::Step)?;
-        energy::after_rebuild(engine, kinetic);
-    }
-    compute_forces(engine, true);
-    each_fix(engine, true, |f, ctx| f.final_integrate(ctx));
-    energy::end_of_step(engine);
-    end_of_step(engine, vars, false)?;
-    check_finite(engine)?;
-    stability::check(engine)
+/// The end-of-step checks: every force, torque, position and velocity finite, and no contact
+/// or particle past the stability limits (`stability`).
+pub fn check(w: &mut World) -> Result<(), String> {
+    check_finite(w)?;
+    let view = stability::View {
+        scene: w.scene,
+        fixes: w.fixes,
+        law: w.state.law.as_ref(),
+        contacts: &w.state.contacts,
+        dt: w.settings.dt,
+        step: w.step,
+    };
+    stability::check(&view, &mut w.state.stability, w.state.run_started)
 }

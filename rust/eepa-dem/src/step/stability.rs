@@ -29,13 +29,29 @@ use std::time::Instant;
 use eepa_law::timestep::{MAX_OVERLAP_FRACTION, MAX_STEP_FRACTION};
 
 use super::timestep::EstimateOf;
-use crate::engine::Engine;
-use crate::scene::fixes::{WallGran, WallTarget};
+use crate::scene::materials::ResolvedGran;
+use crate::scene::Scene;
+use crate::step::contacts::PairContacts;
+use crate::step::fix::Fix;
+use crate::step::fixes::wall_gran::{WallGran, WallTarget};
+
+/// What the detector reads at the end of a step.
+pub struct View<'a> {
+    pub scene: &'a Scene,
+    pub fixes: &'a [Box<dyn Fix>],
+    /// The pair style's laws (for the time-step estimates of the message).
+    pub law: Option<&'a ResolvedGran>,
+    pub contacts: &'a PairContacts,
+    /// Time step, s.
+    pub dt: f64,
+    /// Current step number.
+    pub step: u64,
+}
 
 /// What the detector carries between steps (in `StepState`).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Monitor {
-    /// The run the margin belongs to (`Engine::run_started`).
+    /// The run the margin belongs to (its start, `StepState::run_started`).
     run: Option<Instant>,
     /// Particles at the last check.
     count: usize,
@@ -84,18 +100,18 @@ impl Excess {
 
 /// End of a step: check the contacts if the margin is used up, then take the next step's
 /// largest possible overlap growth from the margin. `Err` stops the run.
-pub fn check(engine: &mut Engine) -> Result<(), String> {
-    let n = engine.scene.particles.len();
-    let mut monitor = engine.state.stability;
-    if monitor.run != engine.run_started || monitor.count != n || !(monitor.margin > 0.0) {
+pub fn check(view: &View, stored: &mut Monitor, run: Option<Instant>) -> Result<(), String> {
+    let n = view.scene.particles.len();
+    let mut monitor = *stored;
+    if monitor.run != run || monitor.count != n || !(monitor.margin > 0.0) {
         monitor.checks += 1;
-        let (margin, worst) = scan(engine);
+        let (margin, worst) = scan(view);
         if let Some(e) = worst {
-            return Err(report(engine, &e));
+            return Err(report(view, &e));
         }
-        let p = &engine.scene.particles;
+        let p = &view.scene.particles;
         monitor = Monitor {
-            run: engine.run_started,
+            run,
             count: n,
             margin,
             min_mass: p.mass.iter().copied().fold(f64::INFINITY, f64::min),
@@ -103,24 +119,24 @@ pub fn check(engine: &mut Engine) -> Result<(), String> {
             checks: monitor.checks,
         };
     }
-    let (growth, bound) = next_growth(engine, monitor.min_mass);
+    let (growth, bound) = next_growth(view, monitor.min_mass);
     if bound > MAX_STEP_FRACTION * monitor.min_radius {
-        if let Some((i, travel)) = fastest(engine) {
-            return Err(report_travel(engine, i, travel));
+        if let Some((i, travel)) = fastest(view) {
+            return Err(report_travel(view, i, travel));
         }
     }
     // 1 % for the rounding of the bound itself.
     monitor.margin -= 1.01 * growth;
-    engine.state.stability = monitor;
+    *stored = monitor;
     Ok(())
 }
 
 /// The particle whose next step moves it furthest relative to its radius, if that is more
 /// than [`MAX_STEP_FRACTION`] of it: (index, displacement in m). Only called when the
 /// global bound says it may be.
-fn fastest(engine: &Engine) -> Option<(usize, f64)> {
-    let p = &engine.scene.particles;
-    let dt = engine.settings.dt;
+fn fastest(view: &View) -> Option<(usize, f64)> {
+    let p = &view.scene.particles;
+    let dt = view.dt;
     let mut worst: Option<(usize, f64)> = None;
     for i in 0..p.len() {
         let kick = 0.5 * dt / p.mass[i];
@@ -138,12 +154,12 @@ fn fastest(engine: &Engine) -> Option<(usize, f64)> {
 /// the bound on the particle displacement itself, m.
 /// |Δx| = |v + ½ f/m dt| dt ≤ (|v| + ½ |f| dt / m_min) dt, from the largest |v| and |f|: two
 /// passes without a division.
-fn next_growth(engine: &Engine, min_mass: f64) -> (f64, f64) {
-    let p = &engine.scene.particles;
-    let dt = engine.settings.dt;
+fn next_growth(view: &View, min_mass: f64) -> (f64, f64) {
+    let p = &view.scene.particles;
+    let dt = view.dt;
     let max_sq = |a: &[[f64; 3]]| a.iter().fold(0.0f64, |m, v| m.max(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]));
     let speed = max_sq(&p.v).sqrt() + 0.5 * dt * max_sq(&p.f).sqrt() / min_mass;
-    let mesh_speed = engine
+    let mesh_speed = view
         .scene
         .meshes
         .iter()
@@ -161,8 +177,8 @@ fn next_growth(engine: &Engine, min_mass: f64) -> (f64, f64) {
 
 /// Every contact's distance to the limit: the smallest (the margin, m), and the worst contact
 /// past the limit, if any. Pairs that do not touch are at least α R_min away.
-fn scan(engine: &Engine) -> (f64, Option<Excess>) {
-    let p = &engine.scene.particles;
+fn scan(view: &View) -> (f64, Option<Excess>) {
+    let p = &view.scene.particles;
     let min_radius = p.radius.iter().copied().fold(f64::INFINITY, f64::min);
     let mut margin = MAX_OVERLAP_FRACTION * min_radius;
     let mut worst: Option<Excess> = None;
@@ -175,7 +191,7 @@ fn scan(engine: &Engine) -> (f64, Option<Excess>) {
             }
         }
     };
-    let c = &engine.state.contacts;
+    let c = view.contacts;
     for (pair, &touched) in c.pairs.iter().zip(&c.touched) {
         let (i, j) = (pair[0] as usize, pair[1] as usize);
         if !touched || i >= p.len() || j >= p.len() {
@@ -186,7 +202,7 @@ fn scan(engine: &Engine) -> (f64, Option<Excess>) {
         let radius = p.radius[i].min(p.radius[j]);
         seen(MAX_OVERLAP_FRACTION * radius - overlap, &|| Excess { i, partner: Partner::Particle(j), overlap, radius });
     }
-    for fix in &engine.fixes {
+    for fix in view.fixes {
         let Some(wall) = fix.as_any().downcast_ref::<WallGran>() else { continue };
         let wall_excess = |i: usize, overlap: f64| Excess { i, partner: Partner::Wall(wall.id.clone()), overlap, radius: p.radius[i] };
         match &wall.target {
@@ -199,8 +215,8 @@ fn scan(engine: &Engine) -> (f64, Option<Excess>) {
             }
             WallTarget::Mesh { mesh_ids, contacts, .. } => {
                 for (m, id) in mesh_ids.iter().enumerate() {
-                    let (Some(k), Some(slots)) = (engine.scene.mesh_index(id), contacts.get(m)) else { continue };
-                    let mesh = &engine.scene.meshes[k];
+                    let (Some(k), Some(slots)) = (view.scene.mesh_index(id), contacts.get(m)) else { continue };
+                    let mesh = &view.scene.meshes[k];
                     for (i, particle_slots) in slots.iter().enumerate().take(p.len()) {
                         for s in particle_slots.iter().filter(|s| s.tri >= 0) {
                             let overlap = -mesh.resolve(s.tri as usize, p.x[i], p.radius[i]).gap;
@@ -215,48 +231,48 @@ fn scan(engine: &Engine) -> (f64, Option<Excess>) {
 }
 
 /// The message for a particle that would travel more than [`MAX_STEP_FRACTION`] of its radius.
-fn report_travel(engine: &Engine, i: usize, travel: f64) -> String {
+fn report_travel(view: &View, i: usize, travel: f64) -> String {
     let g = |v: f64, digits: usize| crate::output::cformat::format_g(v, digits);
-    let p = &engine.scene.particles;
+    let p = &view.scene.particles;
     format!(
         "unstable run at step {}: atom {} would travel {} m in the next step, {} % of its radius {} m (the limit is {} %); {}",
-        engine.step,
+        view.step,
         p.id[i],
         g(travel, 4),
         g(100.0 * travel / p.radius[i], 3),
         g(p.radius[i], 4),
         g(100.0 * MAX_STEP_FRACTION, 3),
-        diagnosis(engine, None)
+        diagnosis(view, None)
     )
 }
 
 /// The message that stops the run: step, particles, overlap against the limit, and dt
 /// against the smallest stable estimate, with what that tells.
-pub fn report(engine: &Engine, e: &Excess) -> String {
+pub fn report(view: &View, e: &Excess) -> String {
     let g = |v: f64, digits: usize| crate::output::cformat::format_g(v, digits);
-    let p = &engine.scene.particles;
+    let p = &view.scene.particles;
     let contact = match &e.partner {
         Partner::Particle(j) => format!("the contact of atoms {} and {}", p.id[e.i], p.id[*j]),
         Partner::Wall(id) => format!("the contact of atom {} with wall fix {id}", p.id[e.i]),
     };
     format!(
         "unstable run at step {}: {contact} overlaps by {} m, {} % of the smaller radius {} m (the limit is {} %); {diagnosis}",
-        engine.step,
+        view.step,
         g(e.overlap, 4),
         g(100.0 * e.fraction(), 3),
         g(e.radius, 4),
         g(100.0 * MAX_OVERLAP_FRACTION, 3),
-        diagnosis = diagnosis(engine, Some(e)),
+        diagnosis = diagnosis(view, Some(e)),
     )
 }
 
 /// The time step against the stable estimates: the contact's own (its type pair, or its type
 /// against its wall) and the smallest of the run, with what the comparison tells.
-fn diagnosis(engine: &Engine, contact: Option<&Excess>) -> String {
+fn diagnosis(view: &View, contact: Option<&Excess>) -> String {
     let g = |v: f64, digits: usize| crate::output::cformat::format_g(v, digits);
-    let dt = engine.settings.dt;
-    let p = &engine.scene.particles;
-    let estimates = super::timestep::estimates(engine);
+    let dt = view.dt;
+    let p = &view.scene.particles;
+    let estimates = super::timestep::estimates(view.scene, view.law, view.fixes);
     let finite = || estimates.iter().filter(|s| s.seconds.is_finite());
     let smallest = finite().min_by(|a, b| a.seconds.total_cmp(&b.seconds));
     let own = contact.and_then(|e| {

@@ -5,9 +5,10 @@
 
 use eepa_law::timestep::{rayleigh_time, spring_timestep};
 
-use crate::engine::Engine;
-use crate::scene::fixes::WallGran;
 use crate::scene::materials::{NormalLaws, ResolvedGran};
+use crate::scene::Scene;
+use crate::step::fix::Fix;
+use crate::step::fixes::wall_gran::{WallGran, WallTarget};
 
 /// One estimate: seconds and what it is.
 #[derive(Clone, Debug)]
@@ -28,8 +29,8 @@ pub enum EstimateOf {
 }
 
 /// Smallest mass and radius per type among the particles (None for absent types).
-fn per_type(engine: &Engine, ntypes: usize) -> Vec<Option<(f64, f64, f64)>> {
-    let p = &engine.scene.particles;
+fn per_type(scene: &Scene, ntypes: usize) -> Vec<Option<(f64, f64, f64)>> {
+    let p = &scene.particles;
     let mut out: Vec<Option<(f64, f64, f64)>> = vec![None; ntypes];
     for i in 0..p.len() {
         let t = p.kind[i] as usize - 1;
@@ -44,12 +45,12 @@ fn per_type(engine: &Engine, ntypes: usize) -> Vec<Option<(f64, f64, f64)>> {
     out
 }
 
-fn estimates_of(engine: &Engine, law: &ResolvedGran, wall: Option<(&str, u32)>, out: &mut Vec<Estimate>) {
-    let Ok(domain) = engine.scene.domain() else { return };
+fn estimates_of(scene: &Scene, law: &ResolvedGran, wall: Option<(&str, u32)>, out: &mut Vec<Estimate>) {
+    let Ok(domain) = scene.domain() else { return };
     let n = domain.ntypes;
-    let types = per_type(engine, n);
+    let types = per_type(scene, n);
     let mut counts = vec![0usize; n];
-    for &t in &engine.scene.particles.kind {
+    for &t in &scene.particles.kind {
         if let Some(c) = counts.get_mut(t as usize - 1) {
             *c += 1;
         }
@@ -107,7 +108,7 @@ fn estimates_of(engine: &Engine, law: &ResolvedGran, wall: Option<(&str, u32)>, 
                 out.push(Estimate { seconds: e.spring_damped, what: format!("{}, spring of the unloading branch", contact(i, label_j)), of: of.clone() });
             }
             NormalLaws::Hertz(_) => {
-                let props = &engine.scene.properties;
+                let props = &scene.properties;
                 let (Ok(youngs), Ok(poisson)) = (props.per_type("youngsModulus", n, "timestep"), props.per_type("poissonsRatio", n, "timestep")) else {
                     continue;
                 };
@@ -119,23 +120,24 @@ fn estimates_of(engine: &Engine, law: &ResolvedGran, wall: Option<(&str, u32)>, 
     }
 }
 
-/// All estimates of the current set-up.
-pub fn estimates(engine: &Engine) -> Vec<Estimate> {
+/// All estimates of the current set-up: the pair style's laws `pair` and those of the wall
+/// fixes among `fixes`.
+pub fn estimates(scene: &Scene, pair: Option<&ResolvedGran>, fixes: &[Box<dyn Fix>]) -> Vec<Estimate> {
     let mut out = Vec::new();
-    if let Some(law) = engine.state.law.as_ref() {
-        estimates_of(engine, law, None, &mut out);
+    if let Some(law) = pair {
+        estimates_of(scene, law, None, &mut out);
     }
-    for f in &engine.fixes {
+    for f in fixes {
         if let Some(w) = f.as_any().downcast_ref::<WallGran>() {
             let wall_types: Vec<u32> = match &w.target {
-                crate::scene::fixes::WallTarget::Primitive { .. } => vec![w.wall_type],
-                crate::scene::fixes::WallTarget::Mesh { mesh_ids, .. } => mesh_ids
+                WallTarget::Primitive { .. } => vec![w.wall_type],
+                WallTarget::Mesh { mesh_ids, .. } => mesh_ids
                     .iter()
-                    .filter_map(|m| engine.scene.mesh_index(m).map(|k| engine.scene.meshes[k].wall_type))
+                    .filter_map(|m| scene.mesh_index(m).map(|k| scene.meshes[k].wall_type))
                     .collect(),
             };
             for (law, wt) in w.laws.iter().zip(wall_types) {
-                estimates_of(engine, law, Some((&w.id, wt)), &mut out);
+                estimates_of(scene, law, Some((&w.id, wt)), &mut out);
             }
         }
     }
@@ -143,9 +145,8 @@ pub fn estimates(engine: &Engine) -> Vec<Estimate> {
 }
 
 /// The warnings for the current time step (none when it is below every estimate).
-pub fn check(engine: &Engine) -> Vec<String> {
-    let dt = engine.settings.dt;
-    let all = estimates(engine);
+pub fn check(scene: &Scene, pair: Option<&ResolvedGran>, fixes: &[Box<dyn Fix>], dt: f64) -> Vec<String> {
+    let all = estimates(scene, pair, fixes);
     let Some(limit) = all.iter().filter(|e| e.seconds.is_finite()).min_by(|a, b| a.seconds.total_cmp(&b.seconds)) else {
         return Vec::new();
     };

@@ -25,12 +25,12 @@ use std::f64::consts::PI;
 
 use eepa_law::Vec3;
 
-use super::fixes::{Fix, FixContext};
-use super::parse::{expect_keyword_value, integer, number, positive};
-use super::random::{check_seed, RanPark};
-use super::region::Region;
-use super::{Boundary, Domain, Scene};
-use crate::state::codec::{Reader, Writer};
+use crate::scene::parse::{expect_keyword_value, integer, number, positive};
+use crate::scene::random::{check_seed, RanPark};
+use crate::scene::region::Region;
+use crate::scene::{Boundary, Domain, Scene};
+use crate::codec::{Reader, Writer};
+use crate::step::fix::{Fix, FixContext};
 
 /// LIGGGHTS' SEED_OFFSET: the region's random stream is seeded with the fix's seed + 12.
 const SEED_OFFSET: i32 = 12;
@@ -495,7 +495,7 @@ impl Insert {
                     if expect_keyword_value(args, i)? != "constant" {
                         return Err("expecting keyword 'constant' after keyword 'omega'".into());
                     }
-                    f.omega = super::parse::vec3(args, i + 2, "omega")?;
+                    f.omega = crate::scene::parse::vec3(args, i + 2, "omega")?;
                     i += 5;
                 }
                 "set_property" | "orientation" => {

@@ -59,8 +59,8 @@ impl Progress {
         let _ = write!(
             err,
             "\r\x1b[2Kstep {step}  t = {} s  {particles} particles  {} particle-steps/s",
-            super::cformat::format_g(time, 6),
-            super::cformat::format_e(rate, 3)
+            crate::output::cformat::format_g(time, 6),
+            crate::output::cformat::format_e(rate, 3)
         );
         let _ = err.flush();
         self.drawn = true;

@@ -9,7 +9,7 @@ use std::any::Any;
 use std::fs::File;
 use std::io::Write;
 
-use crate::scene::fixes::{DeckAnswer, DeckRequest, Fix, FixContext};
+use crate::step::fix::{DeckAnswer, DeckRequest, Fix, FixContext};
 use crate::scene::parse::{expect_keyword_value, integer};
 
 pub struct FixPrint {

@@ -1,0 +1,164 @@
+//! What thermo output and equal-style formulas read of the engine: thermo keywords, `c_`
+//! and `f_` references, group functions, atom values.
+
+use super::{Engine, VariableReader};
+use crate::output::compute::{kinetic_energy, ComputeView};
+use crate::output::thermo::ThermoValue;
+use crate::scene::parse::positive;
+
+impl Engine {
+    /// The value of a thermo keyword now.
+    pub fn thermo_value(&self, keyword: &str, vars: Option<VariableReader>) -> Result<ThermoValue, String> {
+        let natoms = self.scene.particles.len();
+        let norm = |v: f64| if self.thermo.norm && natoms > 0 { v / natoms as f64 } else { v };
+        Ok(match keyword {
+            "step" => ThermoValue::Int(self.step as i64),
+            "atoms" => ThermoValue::Int(natoms as i64),
+            "ke" => ThermoValue::Float(norm(kinetic_energy(&self.scene, 1))),
+            "time" => ThermoValue::Float(self.time()),
+            "dt" => ThermoValue::Float(self.settings.dt),
+            "cpu" => ThermoValue::Float(self.state.run_started.map_or(0.0, |t| t.elapsed().as_secs_f64())),
+            k if k.starts_with("c_") => ThermoValue::Float(self.reference_value(k, 'c')?),
+            k if k.starts_with("f_") => ThermoValue::Float(self.reference_value(k, 'f')?),
+            k if k.starts_with("v_") => match vars {
+                Some(read) => ThermoValue::Float(read.equal(self, &k[2..])?),
+                None => return Err(format!("thermo keyword '{k}': equal-style variables are not available")),
+            },
+            other => return Err(format!("thermo keyword '{other}' is not supported")),
+        })
+    }
+
+    /// `c_ID`, `c_ID[i]`, `f_ID`, `f_ID[i]`.
+    pub fn reference_value(&self, reference: &str, kind: char) -> Result<f64, String> {
+        let body = &reference[2..];
+        let (id, index) = match body.split_once('[') {
+            Some((id, rest)) => {
+                let idx = rest.strip_suffix(']').ok_or_else(|| format!("malformed reference '{reference}'"))?;
+                (id, Some(positive(idx, "index")?))
+            }
+            None => (body, None),
+        };
+        match kind {
+            'c' => {
+                let c = self.computes.iter().find(|c| c.id() == id).ok_or_else(|| format!("compute '{id}' does not exist"))?;
+                let view = ComputeView { scene: &self.scene, computes: &self.computes };
+                match index {
+                    None => c.scalar(&view),
+                    Some(i) => c.vector(i, &view),
+                }
+            }
+            _ => {
+                let f = self.fixes.iter().find(|f| f.id() == id).ok_or_else(|| format!("fix '{id}' does not exist"))?;
+                match index {
+                    None => f.scalar(&self.scene),
+                    Some(i) => f.vector(i, &self.scene),
+                }
+            }
+        }
+    }
+}
+
+/// What equal-style formulas see of the engine (eepa-deck's [`eepa_deck::EvalContext`]).
+impl eepa_deck::EvalContext for Engine {
+    fn thermo_keyword(&self, name: &str) -> Result<f64, String> {
+        if self.scene.domain.is_none() {
+            return Err("Variable evaluation before simulation box is defined".into());
+        }
+        match self.thermo_value(name, None)? {
+            ThermoValue::Int(n) => Ok(n as f64),
+            ThermoValue::Float(x) => Ok(x),
+        }
+    }
+
+    fn compute_value(&self, id: &str, indices: &[usize]) -> Result<f64, String> {
+        let c = self.computes.iter().find(|c| c.id() == id).ok_or_else(|| format!("compute '{id}' does not exist"))?;
+        let view = ComputeView { scene: &self.scene, computes: &self.computes };
+        match indices {
+            [] => c.scalar(&view),
+            [i] => c.vector(*i, &view),
+            _ => Err(format!("compute '{id}': array references are not supported")),
+        }
+    }
+
+    fn fix_value(&self, id: &str, indices: &[usize]) -> Result<f64, String> {
+        let f = self.fixes.iter().find(|f| f.id() == id).ok_or_else(|| format!("fix '{id}' does not exist"))?;
+        match indices {
+            [] => f.scalar(&self.scene),
+            [i] => f.vector(*i, &self.scene),
+            _ => Err(format!("fix '{id}': array references are not supported")),
+        }
+    }
+
+    fn group_function(&self, name: &str, args: &[String]) -> Result<f64, String> {
+        let group = args.first().ok_or_else(|| format!("group function {name}() needs a group"))?;
+        let bit = self.groupbit(group)?;
+        let p = &self.scene.particles;
+        let members: Vec<usize> = (0..p.len()).filter(|&i| p.mask[i] & bit != 0).collect();
+        let dim = |k: usize| -> Result<usize, String> {
+            match args.get(k).map(|s| s.as_str()) {
+                Some("x") => Ok(0),
+                Some("y") => Ok(1),
+                Some("z") => Ok(2),
+                other => Err(format!("{name}(): expected x, y or z, got {other:?}")),
+            }
+        };
+        let mass: f64 = members.iter().map(|&i| p.mass[i]).sum();
+        match name {
+            "count" => Ok(members.len() as f64),
+            "mass" => Ok(mass),
+            "xcm" | "vcm" => {
+                let d = dim(1)?;
+                if mass == 0.0 {
+                    return Ok(0.0);
+                }
+                let q = if name == "xcm" { &p.x } else { &p.v };
+                Ok(members.iter().map(|&i| p.mass[i] * q[i][d]).sum::<f64>() / mass)
+            }
+            "bound" => {
+                let which = args.get(1).map(|s| s.as_str()).unwrap_or("");
+                let (d, max) = match which {
+                    "xmin" => (0, false),
+                    "xmax" => (0, true),
+                    "ymin" => (1, false),
+                    "ymax" => (1, true),
+                    "zmin" => (2, false),
+                    "zmax" => (2, true),
+                    other => return Err(format!("bound(): '{other}' is not one of xmin ... zmax")),
+                };
+                let values = members.iter().map(|&i| p.x[i][d]);
+                Ok(if max { values.fold(f64::NEG_INFINITY, f64::max) } else { values.fold(f64::INFINITY, f64::min) })
+            }
+            "ke" => {
+                let ke: f64 = members
+                    .iter()
+                    .map(|&i| p.mass[i] * (p.v[i][0] * p.v[i][0] + p.v[i][1] * p.v[i][1] + p.v[i][2] * p.v[i][2]))
+                    .sum();
+                Ok(0.5 * ke)
+            }
+            other => Err(format!("group function '{other}()' is not supported (count, mass, xcm, vcm, bound, ke)")),
+        }
+    }
+
+    fn atom_value(&self, name: &str, atom_id: usize) -> Result<f64, String> {
+        let p = &self.scene.particles;
+        let i = p.index_of(atom_id as u32).ok_or_else(|| format!("atom {atom_id} does not exist"))?;
+        Ok(match name {
+            "x" => p.x[i][0],
+            "y" => p.x[i][1],
+            "z" => p.x[i][2],
+            "vx" => p.v[i][0],
+            "vy" => p.v[i][1],
+            "vz" => p.v[i][2],
+            "fx" => p.f[i][0],
+            "fy" => p.f[i][1],
+            "fz" => p.f[i][2],
+            "mass" => p.mass[i],
+            "radius" => p.radius[i],
+            other => return Err(format!("atom value '{other}[...]' is not supported")),
+        })
+    }
+
+    fn has_global_property(&self, name: &str) -> Result<bool, String> {
+        Ok(self.scene.properties.contains(name))
+    }
+}

@@ -1,0 +1,78 @@
+//! Output commands: computes and dumps.
+
+use super::{arg, Engine};
+use crate::output::compute::{Compute, ContactAtom, ErotateSphere, PropertyAtom, Reduce};
+use crate::output::dump::DumpCustom;
+
+impl Engine {
+    pub(super) fn compute(&mut self, args: &[String]) -> Result<(), String> {
+        if args.len() < 3 {
+            return Err("expected 'compute ID group style args...'".into());
+        }
+        let groupbit = self.groupbit(&args[1])?;
+        if self.computes.iter().any(|c| c.id() == args[0]) {
+            return Err(format!("compute '{}' exists already", args[0]));
+        }
+        let c: Box<dyn Compute> = match args[2].as_str() {
+            "erotate/sphere" => {
+                if args.len() > 3 {
+                    return Err(format!("compute erotate/sphere option '{}' is not supported", args[3]));
+                }
+                Box::new(ErotateSphere { id: args[0].clone(), groupbit })
+            }
+            "contact/atom" => Box::new(ContactAtom::parse(&args[0], groupbit, &args[3..])?),
+            "property/atom" => Box::new(PropertyAtom::parse(&args[0], groupbit, &args[3..])?),
+            "reduce" => {
+                let computes = &self.computes;
+                let cols = |cid: &str| computes.iter().find(|c| c.id() == cid).map(|c| c.peratom_columns());
+                Box::new(Reduce::parse(&args[0], groupbit, &args[3..], &cols)?)
+            }
+            other => return Err(format!("compute style '{other}' is not supported (erotate/sphere, contact/atom, property/atom, reduce)")),
+        };
+        self.computes.push(c);
+        Ok(())
+    }
+
+    pub(super) fn uncompute(&mut self, args: &[String]) -> Result<(), String> {
+        let id = arg(args, 0, "uncompute ID")?;
+        let k = self.computes.iter().position(|c| c.id() == id).ok_or_else(|| format!("compute '{id}' does not exist"))?;
+        self.computes.remove(k);
+        Ok(())
+    }
+
+    pub(super) fn dump(&mut self, args: &[String]) -> Result<(), String> {
+        if args.len() >= 2 {
+            self.groupbit(&args[1])?;
+        }
+        if args.first().is_some_and(|id| self.dumps.iter().any(|d| &d.id == id)) {
+            return Err(format!("dump '{}' exists already", args[0]));
+        }
+        let groupbit = self.groupbit(arg(args, 1, "dump ID group style N file columns")?)?;
+        let d = DumpCustom::parse(args, groupbit)?;
+        for (cid, col) in d.compute_columns() {
+            let c = self.computes.iter().find(|c| c.id() == cid).ok_or_else(|| format!("Could not find dump custom compute ID '{cid}'"))?;
+            match (c.peratom_columns(), col) {
+                (None, _) => return Err(format!("Dump custom compute '{cid}' does not compute per-atom info")),
+                (Some(0), Some(_)) => return Err(format!("Dump custom compute '{cid}' does not calculate per-atom array")),
+                (Some(n), None) if n > 0 => return Err(format!("Dump custom compute '{cid}' does not compute per-atom vector")),
+                (Some(n), Some(k)) if k > n => return Err(format!("Dump custom compute '{cid}' vector is accessed out-of-range")),
+                _ => {}
+            }
+        }
+        self.dumps.push(d);
+        Ok(())
+    }
+
+    pub(super) fn dump_modify(&mut self, args: &[String]) -> Result<(), String> {
+        let id = arg(args, 0, "dump_modify ID ...")?;
+        let d = self.dumps.iter_mut().find(|d| d.id == id).ok_or_else(|| format!("dump '{id}' does not exist"))?;
+        d.modify(&args[1..])
+    }
+
+    pub(super) fn undump(&mut self, args: &[String]) -> Result<(), String> {
+        let id = arg(args, 0, "undump ID")?;
+        let k = self.dumps.iter().position(|d| d.id == id).ok_or_else(|| format!("dump '{id}' does not exist"))?;
+        self.dumps.remove(k);
+        Ok(())
+    }
+}
