@@ -1,6 +1,8 @@
 //! The few C library behaviours LAMMPS relies on when it turns numbers into text and back:
-//! `printf("%.Ng")`, `atof` and `isspace`. Matching them keeps substituted values byte-identical
-//! to what LIGGGHTS writes into a command line.
+//! the `printf` conversions (`%g`, `%.Ng`, `%e`, `%f`, `%d`), `atof` and `isspace`. Matching
+//! them keeps substituted values byte-identical to what LIGGGHTS writes into a command line,
+//! and the mini-solver's thermo lines, dumps and data files byte-identical to LIGGGHTS' own
+//! (eepa-dem prints through these functions, so there is one implementation of each).
 
 /// C `isspace` in the "C" locale: space, \t, \n, \v, \f, \r.
 pub fn is_c_space(c: char) -> bool {
@@ -52,6 +54,67 @@ fn trim_fraction_zeros(number: &str) -> &str {
     } else {
         number
     }
+}
+
+/// `value` formatted as C's `%.{precision}e` (glibc output: at least two exponent digits,
+/// `1.500000e-05`; `inf`/`nan` as `%g` writes them).
+pub fn format_e(value: f64, precision: usize) -> String {
+    if !value.is_finite() {
+        return format_g(value, 6);
+    }
+    let scientific = format!("{:.*e}", precision, value);
+    let (mantissa, exponent) = scientific
+        .split_once('e')
+        .expect("`{:e}` output always has an exponent");
+    let exponent: i32 = exponent.parse().expect("`{:e}` exponent is an integer");
+    let sign = if exponent < 0 { '-' } else { '+' };
+    format!("{mantissa}e{sign}{:02}", exponent.unsigned_abs())
+}
+
+/// One printf conversion spec such as `%14.8g`, `%.17g`, `%-8d`, `%g`, `%e`, `%f` applied to
+/// `value` (the conversions LIGGGHTS' `thermo_modify format` and `dump_modify format` decks
+/// use). Integers (`d`, `i`, `u`, with or without `l`) take the value's integer part; the `+`,
+/// space and `0` flags are accepted and ignored.
+pub fn format_spec(spec: &str, value: f64) -> Result<String, String> {
+    let body = spec
+        .strip_prefix('%')
+        .ok_or_else(|| format!("format '{spec}' does not start with %"))?;
+    let conversion = body
+        .chars()
+        .last()
+        .ok_or_else(|| format!("format '{spec}' is empty"))?;
+    let flags = body[..body.len() - conversion.len_utf8()].trim_end_matches('l');
+    let left = flags.starts_with('-');
+    let flags = flags.trim_start_matches(['-', '+', ' ', '0']);
+    let (width, precision) = match flags.split_once('.') {
+        Some((w, p)) => (
+            w,
+            Some(
+                p.parse::<usize>()
+                    .map_err(|_| format!("bad precision in '{spec}'"))?,
+            ),
+        ),
+        None => (flags, None),
+    };
+    let width: usize = if width.is_empty() {
+        0
+    } else {
+        width
+            .parse()
+            .map_err(|_| format!("bad width in '{spec}'"))?
+    };
+    let text = match conversion {
+        'g' | 'G' => format_g(value, precision.unwrap_or(6)),
+        'e' | 'E' => format_e(value, precision.unwrap_or(6)),
+        'f' | 'F' => format!("{:.*}", precision.unwrap_or(6), value),
+        'd' | 'i' | 'u' => format!("{}", value as i64),
+        other => return Err(format!("format conversion '%{other}' is not supported")),
+    };
+    Ok(if left {
+        format!("{text:<width$}")
+    } else {
+        format!("{text:>width$}")
+    })
 }
 
 /// C `atof`: the longest leading decimal number in `text` (after leading whitespace), 0 if none.
@@ -132,6 +195,49 @@ mod tests {
         assert_eq!(
             format_g(f64::from_bits(0.0001f64.to_bits() - 1), 15),
             "0.0001"
+        );
+    }
+
+    #[test]
+    fn format_g_matches_glibc_at_output_precisions() {
+        assert_eq!(format_g(5.6941367e-09, 8), "5.6941367e-09");
+        assert_eq!(format_g(0.05, 17), "0.050000000000000003");
+        assert_eq!(format_g(100.0, 6), "100");
+        assert_eq!(format_g(1e6, 6), "1e+06");
+        assert_eq!(format_g(123456.0, 6), "123456");
+        assert_eq!(format_g(0.0001, 6), "0.0001");
+        assert_eq!(format_g(0.00001234, 3), "1.23e-05");
+        assert_eq!(format_g(-2.5, 8), "-2.5");
+        assert_eq!(format_g(0.0, 8), "0");
+        assert_eq!(format_g(9.9999999e-5, 3), "0.0001");
+    }
+
+    #[test]
+    fn format_e_writes_two_exponent_digits_like_glibc() {
+        assert_eq!(format_e(1.5e-5, 6), "1.500000e-05");
+        assert_eq!(format_e(123.0, 3), "1.230e+02");
+        assert_eq!(format_e(0.0, 2), "0.00e+00");
+        assert_eq!(format_e(1e100, 1), "1.0e+100");
+        assert_eq!(format_e(f64::NEG_INFINITY, 6), "-inf");
+    }
+
+    #[test]
+    fn format_spec_pads_and_converts_like_printf() {
+        assert_eq!(
+            format_spec("%14.8g", 4.203297e-11).unwrap(),
+            "  4.203297e-11"
+        );
+        assert_eq!(format_spec("%8d", 1000.0).unwrap(), "    1000");
+        assert_eq!(format_spec("%-6ld", 42.9).unwrap(), "42    ");
+        assert_eq!(format_spec("%.17g", 0.1).unwrap(), "0.10000000000000001");
+        assert_eq!(format_spec("%.3f", 2.0).unwrap(), "2.000");
+        assert_eq!(
+            format_spec("%s", 1.0).unwrap_err(),
+            "format conversion '%s' is not supported"
+        );
+        assert_eq!(
+            format_spec("8d", 1.0).unwrap_err(),
+            "format '8d' does not start with %"
         );
     }
 

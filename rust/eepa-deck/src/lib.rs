@@ -74,7 +74,7 @@ mod substitute;
 mod variables;
 
 pub use boolean::evaluate_boolean;
-pub use cformat::format_g;
+pub use cformat::{format_e, format_g, format_spec};
 pub use cli::{CommandLine, OutputTarget};
 pub use context::{EvalContext, NoEngine, RunProgress};
 pub use error::{DeckError, Location};

@@ -2,7 +2,11 @@
 //! lines, computes, dumps.
 
 pub mod ave_time;
-pub mod cformat;
+/// C printf conversions: eepa-deck's, which also formats the deck's substituted values, so
+/// that numbers print one way everywhere (kept under this path for the callers).
+pub mod cformat {
+    pub use eepa_deck::{format_e, format_g, format_spec};
+}
 pub mod compute;
 pub mod dump;
 pub mod print;
