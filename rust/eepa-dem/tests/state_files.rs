@@ -255,3 +255,59 @@ fn restart_errors_and_clear() {
     let (_, _, err) = run("clear extra\n");
     assert!(err.contains("in.x:1: clear: clear takes no arguments"), "{err}");
 }
+
+/// A restart file of the three spheres, a deck that resumes from FILE, and a runner of that
+/// deck: (exit code, stderr).
+fn resumable_restart(dir: &Path) -> (Vec<u8>, impl Fn(&str) -> (Option<i32>, String) + '_) {
+    run_dem(dir, &format!("{}run 50\nwrite_restart good.restart\n", three_spheres()));
+    let bytes = std::fs::read(dir.join("good.restart")).unwrap();
+    let resume = move |file: &str| {
+        let deck = format!(
+            "atom_style granular\natom_modify map array\nboundary f f f\nnewton off\nunits si\nread_restart {file}\n\
+             {}{EDINBURGH}fix gravi all gravity 9.81 vector 0 0 -1\nfix integr all nve/sphere\nrun 50\n",
+            settings()
+        );
+        std::fs::write(dir.join("in.resume"), deck).unwrap();
+        let out = assert_cmd::Command::cargo_bin("eepa-dem").unwrap().args(["-in", "in.resume", "-log", "none"]).current_dir(dir).output().unwrap();
+        (out.status.code(), String::from_utf8_lossy(&out.stderr).to_string())
+    };
+    (bytes, resume)
+}
+
+#[test]
+fn a_restart_file_with_a_byte_flipped_in_the_middle_is_refused_naming_the_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let (bytes, resume) = resumable_restart(dir.path());
+    // The deck resumes from the intact file, so only the flipped byte can stop it.
+    let (code, err) = resume("good.restart");
+    assert_eq!(code, Some(0), "{err}");
+    let mut flipped = bytes.clone();
+    let middle = flipped.len() / 2;
+    flipped[middle] ^= 0x10;
+    std::fs::write(dir.path().join("flipped.restart"), &flipped).unwrap();
+    let (code, err) = resume("flipped.restart");
+    assert_eq!(code, Some(1), "{err}");
+    assert!(err.contains("in.resume:6: read_restart: restart file flipped.restart is corrupt: its checksum fails"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+#[test]
+fn a_truncated_restart_file_is_refused_naming_the_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let (bytes, resume) = resumable_restart(dir.path());
+    let n = bytes.len();
+    for (name, len) in [("cut.restart", 2 * n / 3), ("last-byte.restart", n - 1)] {
+        std::fs::write(dir.path().join(name), &bytes[..len]).unwrap();
+        let (code, err) = resume(name);
+        assert_eq!(code, Some(1), "{err}");
+        assert!(
+            err.contains(&format!("in.resume:6: read_restart: restart file {name} is truncated: its header says {n} bytes, the file has {len}")),
+            "{err}"
+        );
+    }
+    // Cut inside the header: refused by the header's own reads, the file still named.
+    std::fs::write(dir.path().join("header.restart"), &bytes[..20]).unwrap();
+    let (code, err) = resume("header.restart");
+    assert_eq!(code, Some(1), "{err}");
+    assert!(err.contains("read_restart: restart file header.restart is truncated or corrupt"), "{err}");
+}

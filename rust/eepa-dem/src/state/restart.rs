@@ -2,8 +2,9 @@
 //! format, every number stored as its bits, so a deck resumed from a restart runs bit for bit
 //! like one that did not stop.
 //!
-//! Layout (little-endian): the magic line `EEPA-DEM RESTART\n`, a format version (u32), then
-//! the step and time (step, time origin, its step, dt), the atom sort settings and schedule,
+//! Layout (little-endian): the magic line `EEPA-DEM RESTART\n`, a format version (u32), the
+//! payload's length (u64) and its CRC-32 (u32, IEEE, as zlib computes it), then the payload: the
+//! step and time (step, time origin, its step, dt), the atom sort settings and schedule,
 //! the box (bounds, initial bounds,
 //! boundary styles, number of atom types), the groups, every particle quantity (IDs, types,
 //! masks, positions, velocities, spins, forces, torques, radii, densities, masses), the
@@ -29,8 +30,50 @@ use crate::scene::{Boundary, Domain};
 use crate::state::codec::{Reader, Writer};
 
 const MAGIC: &[u8] = b"EEPA-DEM RESTART\n";
-/// Bumped whenever the layout changes; older files are refused with a clear message.
-pub const VERSION: u32 = 1;
+/// Bumped whenever the layout changes; files of another version are refused with a clear
+/// message. Version 2 added the payload's length and checksum (version 1 had neither).
+pub const VERSION: u32 = 2;
+/// Magic, version, payload length, CRC-32.
+const HEADER_LEN: usize = MAGIC.len() + 4 + 8 + 4;
+
+/// The file's bytes for `payload`: the header, whose length and CRC-32 let a reader refuse a
+/// truncated or damaged file before it decodes anything, then the payload.
+pub fn seal(payload: &[u8]) -> Vec<u8> {
+    let mut w = Writer::default();
+    w.bytes.extend_from_slice(MAGIC);
+    w.u32(VERSION);
+    w.u64(payload.len() as u64);
+    w.u32(crc32fast::hash(payload));
+    w.bytes.extend_from_slice(payload);
+    w.bytes
+}
+
+/// The payload of the restart file `path` whose bytes are `bytes`, once its magic, version,
+/// length and checksum agree. Each refusal names the file and says which of them failed.
+pub fn unseal<'a>(bytes: &'a [u8], path: &str) -> Result<&'a [u8], String> {
+    if !bytes.starts_with(MAGIC) {
+        return Err(format!("{path} is not an eepa-dem restart file (LIGGGHTS' binary restart files are not readable; use write_data/read_data to exchange packings)"));
+    }
+    let mut r = Reader::new(&bytes[MAGIC.len()..], &format!("restart file {path}"));
+    let version = r.u32()?;
+    if version == 1 {
+        return Err(format!("{path} has restart format version 1, written before restart files carried a checksum; this eepa-dem reads only version {VERSION}: write the restart again"));
+    }
+    if version != VERSION {
+        return Err(format!("{path} has restart format version {version}, this eepa-dem reads version {VERSION}"));
+    }
+    let (length, stored) = (r.u64()?, r.u32()?);
+    let payload = &bytes[HEADER_LEN..];
+    if payload.len() as u64 != length {
+        let how = if (payload.len() as u64) < length { "truncated" } else { "corrupt" };
+        return Err(format!("restart file {path} is {how}: its header says {} bytes, the file has {}", (HEADER_LEN as u64).saturating_add(length), bytes.len()));
+    }
+    let computed = crc32fast::hash(payload);
+    if computed != stored {
+        return Err(format!("restart file {path} is corrupt: its checksum fails (CRC-32 {computed:08x}, the header says {stored:08x})"));
+    }
+    Ok(payload)
+}
 
 /// A fix's state read from a restart file, waiting for the deck to re-create the fix.
 #[derive(Clone, Debug)]
@@ -61,8 +104,6 @@ fn boundary_of(code: u8) -> Result<Boundary, String> {
 pub fn write(engine: &Engine, path: &str) -> Result<(), String> {
     let domain = engine.scene.domain().map_err(|_| "Write_restart command before simulation box is defined".to_string())?;
     let mut w = Writer::default();
-    w.bytes.extend_from_slice(MAGIC);
-    w.u32(VERSION);
     w.u64(engine.step);
     w.f64(engine.time_origin);
     w.u64(engine.time_origin_step);
@@ -123,7 +164,7 @@ pub fn write(engine: &Engine, path: &str) -> Result<(), String> {
     }
     // Write whole or not at all: a stopped run must not leave half a restart file.
     let tmp = format!("{path}.part");
-    std::fs::write(&tmp, &w.bytes).map_err(|e| format!("Cannot open restart file {path}: {e}"))?;
+    std::fs::write(&tmp, seal(&w.bytes)).map_err(|e| format!("Cannot open restart file {path}: {e}"))?;
     std::fs::rename(&tmp, path).map_err(|e| format!("Cannot write restart file {path}: {e}"))
 }
 
@@ -133,14 +174,7 @@ pub fn read(engine: &mut Engine, path: &str) -> Result<(), String> {
         return Err("Cannot read_restart after simulation box is defined".into());
     }
     let bytes = std::fs::read(path).map_err(|e| format!("Cannot open restart file {path}: {e}"))?;
-    if !bytes.starts_with(MAGIC) {
-        return Err(format!("{path} is not an eepa-dem restart file (LIGGGHTS' binary restart files are not readable; use write_data/read_data to exchange packings)"));
-    }
-    let mut r = Reader::new(&bytes[MAGIC.len()..], &format!("restart file {path}"));
-    let version = r.u32()?;
-    if version != VERSION {
-        return Err(format!("{path} has restart format version {version}, this eepa-dem reads version {VERSION}"));
-    }
+    let mut r = Reader::new(unseal(&bytes, path)?, &format!("restart file {path}"));
     let step = r.u64()?;
     let time_origin = r.f64()?;
     let time_origin_step = r.u64()?;
@@ -218,4 +252,59 @@ pub fn read(engine: &mut Engine, path: &str) -> Result<(), String> {
     engine.restart_states = states;
     engine.has_run = false;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_sealed_payload_comes_back_unchanged() {
+        let payload = b"step, box, particles".to_vec();
+        let file = seal(&payload);
+        assert_eq!(file.len(), HEADER_LEN + payload.len());
+        assert_eq!(unseal(&file, "x.restart").unwrap(), &payload[..]);
+        assert_eq!(unseal(&seal(&[]), "empty.restart").unwrap(), b"");
+    }
+
+    #[test]
+    fn any_flipped_byte_and_any_truncation_is_refused() {
+        let payload: Vec<u8> = (0..200u32).map(|i| (i * 37 % 251) as u8).collect();
+        let file = seal(&payload);
+        for at in 0..file.len() {
+            for bit in [0x01u8, 0x80] {
+                let mut damaged = file.clone();
+                damaged[at] ^= bit;
+                let err = unseal(&damaged, "x.restart").expect_err(&format!("byte {at} ^ {bit:#x} went unnoticed"));
+                assert!(err.contains("x.restart"), "{err}");
+            }
+        }
+        for len in 0..file.len() {
+            let err = unseal(&file[..len], "x.restart").expect_err(&format!("cut to {len} bytes went unnoticed"));
+            assert!(err.contains("x.restart"), "{err}");
+        }
+        let n = file.len();
+        let err = unseal(&file[..n - 1], "x.restart").unwrap_err();
+        assert!(err.contains(&format!("is truncated: its header says {n} bytes, the file has {}", n - 1)), "{err}");
+        let mut longer = file.clone();
+        longer.push(0);
+        let err = unseal(&longer, "x.restart").unwrap_err();
+        assert!(err.contains(&format!("is corrupt: its header says {n} bytes, the file has {}", n + 1)), "{err}");
+        // A damaged length field says nothing sensible; it is reported, not added up.
+        let mut huge = file.clone();
+        huge[MAGIC.len() + 4..MAGIC.len() + 12].copy_from_slice(&u64::MAX.to_le_bytes());
+        assert!(unseal(&huge, "x.restart").unwrap_err().contains("is truncated"));
+        let mut flipped = file.clone();
+        flipped[HEADER_LEN + 100] ^= 0x04;
+        assert!(unseal(&flipped, "x.restart").unwrap_err().contains("restart file x.restart is corrupt: its checksum fails"));
+    }
+
+    #[test]
+    fn a_version_1_file_is_refused_as_written_before_checksums() {
+        let mut file = MAGIC.to_vec();
+        file.extend_from_slice(&1u32.to_le_bytes());
+        file.extend_from_slice(&[0; 64]);
+        let err = unseal(&file, "old.restart").unwrap_err();
+        assert!(err.contains("old.restart has restart format version 1, written before restart files carried a checksum"), "{err}");
+    }
 }
