@@ -59,8 +59,8 @@ impl Progress {
         let _ = write!(
             err,
             "\r\x1b[2Kstep {step}  t = {} s  {particles} particles  {} particle-steps/s",
-            crate::output::cformat::format_g(time, 6),
-            crate::output::cformat::format_e(rate, 3)
+            eepa_deck::format_g(time, 6),
+            eepa_deck::format_e(rate, 3)
         );
         let _ = err.flush();
         self.drawn = true;

@@ -232,7 +232,7 @@ fn one_of(args: &[String], allowed: &[&[&str]], command: &str) -> Result<(), Str
 }
 
 fn g(v: f64) -> String {
-    crate::output::cformat::format_g(v, 6)
+    eepa_deck::format_g(v, 6)
 }
 
 /// The engine as eepa-deck's host.

@@ -195,7 +195,7 @@ fn run_loop(engine: &mut Engine, opts: RunOptions, vars: Option<VariableReader>)
     let elapsed = started.elapsed().as_secs_f64();
     engine.out.line(&format!(
         "Loop time of {} on 1 procs for {} steps with {} atoms, finish time {}",
-        crate::output::cformat::format_g(elapsed, 6),
+        eepa_deck::format_g(elapsed, 6),
         opts.steps,
         engine.scene.particles.len(),
         ctime_now()

@@ -10,7 +10,7 @@
 use std::fs::File;
 use std::io::{BufWriter, Write};
 
-use super::cformat::format_spec;
+use eepa_deck::format_spec;
 use super::compute::Attribute;
 use crate::scene::{Boundary, Scene};
 
@@ -233,7 +233,7 @@ impl DumpCustom {
         }
         text.push('\n');
         for d in 0..3 {
-            text.push_str(&format!("{} {}\n", super::cformat::format_g(lo[d], 6), super::cformat::format_g(hi[d], 6)));
+            text.push_str(&format!("{} {}\n", eepa_deck::format_g(lo[d], 6), eepa_deck::format_g(hi[d], 6)));
         }
         text.push_str("ITEM: ATOMS ");
         for name in &self.names {
@@ -297,7 +297,7 @@ impl DumpCustom {
             members.sort_by_key(|&i| p.id[i]);
         }
         let n = members.len();
-        let num = |v: f64| super::cformat::format_g(v, 17);
+        let num = |v: f64| eepa_deck::format_g(v, 17);
         let arrays = self.vtk_arrays(table);
         let mut s = String::new();
         if !xml {

@@ -1,7 +1,6 @@
-//! What a run writes besides messages: thermo lines, computes, dumps, and C's printf
-//! conversions they format with. It reads the scene and the step's contact state.
+//! What a run writes besides messages: thermo lines, computes, dumps (numbers formatted with
+//! C's printf conversions, `eepa_deck::format_*`). It reads the scene.
 
-pub mod cformat;
 pub mod compute;
 pub mod dump;
 pub mod thermo;

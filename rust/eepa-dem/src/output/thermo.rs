@@ -2,7 +2,7 @@
 //! LIGGGHTS 3.8 formats it: a header of right-aligned names, then one line per output step,
 //! integers `%8d`, floats `%14.8g`, each followed by a space.
 
-use super::cformat::format_spec;
+use eepa_deck::format_spec;
 
 /// A thermo value: integer keywords print as integers.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -27,7 +27,7 @@ use std::fmt::Write as _;
 
 use eepa_law::Vec3;
 
-use crate::output::cformat::format_e;
+use eepa_deck::format_e;
 use crate::scene::particles::sphere_mass;
 use crate::scene::Scene;
 

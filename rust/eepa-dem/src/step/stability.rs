@@ -232,7 +232,7 @@ fn scan(view: &View) -> (f64, Option<Excess>) {
 
 /// The message for a particle that would travel more than [`MAX_STEP_FRACTION`] of its radius.
 fn report_travel(view: &View, i: usize, travel: f64) -> String {
-    let g = |v: f64, digits: usize| crate::output::cformat::format_g(v, digits);
+    let g = |v: f64, digits: usize| eepa_deck::format_g(v, digits);
     let p = &view.scene.particles;
     format!(
         "unstable run at step {}: atom {} would travel {} m in the next step, {} % of its radius {} m (the limit is {} %); {}",
@@ -249,7 +249,7 @@ fn report_travel(view: &View, i: usize, travel: f64) -> String {
 /// The message that stops the run: step, particles, overlap against the limit, and dt
 /// against the smallest stable estimate, with what that tells.
 pub fn report(view: &View, e: &Excess) -> String {
-    let g = |v: f64, digits: usize| crate::output::cformat::format_g(v, digits);
+    let g = |v: f64, digits: usize| eepa_deck::format_g(v, digits);
     let p = &view.scene.particles;
     let contact = match &e.partner {
         Partner::Particle(j) => format!("the contact of atoms {} and {}", p.id[e.i], p.id[*j]),
@@ -269,7 +269,7 @@ pub fn report(view: &View, e: &Excess) -> String {
 /// The time step against the stable estimates: the contact's own (its type pair, or its type
 /// against its wall) and the smallest of the run, with what the comparison tells.
 fn diagnosis(view: &View, contact: Option<&Excess>) -> String {
-    let g = |v: f64, digits: usize| crate::output::cformat::format_g(v, digits);
+    let g = |v: f64, digits: usize| eepa_deck::format_g(v, digits);
     let dt = view.dt;
     let p = &view.scene.particles;
     let estimates = super::timestep::estimates(view.scene, view.law, view.fixes);

@@ -153,8 +153,8 @@ pub fn check(scene: &Scene, pair: Option<&ResolvedGran>, fixes: &[Box<dyn Fix>],
     if dt > limit.seconds {
         vec![format!(
             "timestep {} s exceeds the stable estimate {} s of {}; the run may be unstable",
-            crate::output::cformat::format_g(dt, 6),
-            crate::output::cformat::format_g(limit.seconds, 3),
+            eepa_deck::format_g(dt, 6),
+            eepa_deck::format_g(limit.seconds, 3),
             limit.what
         )]
     } else {

@@ -252,7 +252,7 @@ impl Fix for FixAveTime {
             for k in 0..self.total.len() {
                 let v = if self.norm > 0 { self.total[k] / self.norm as f64 } else { 0.0 };
                 line.push(' ');
-                line.push_str(&crate::output::cformat::format_g(v, 6));
+                line.push_str(&eepa_deck::format_g(v, 6));
             }
             line.push('\n');
             file.write_all(line.as_bytes()).and_then(|_| file.flush()).map_err(|e| format!("fix ave/time: cannot write {path}: {e}"))?;

@@ -676,9 +676,9 @@ impl Insert {
                 "INFO: Particle insertion {id}: {:.6} particles every {every} steps - particle rate {:.6}  (mass rate {})\n      {} particles (mass {}) within {} steps",
                 self.ninsert_per,
                 self.nflowrate,
-                crate::output::cformat::format_e(self.massflowrate, 6),
+                eepa_deck::format_e(self.massflowrate, 6),
                 self.ninsert,
-                crate::output::cformat::format_e(self.massinsert, 6),
+                eepa_deck::format_e(self.massinsert, 6),
                 final_step - self.first_ins_step
             ));
         } else {
@@ -874,10 +874,10 @@ impl Insert {
                 "INFO: Particle insertion {}: inserted {} particle templates (mass {}) at step {}\n - a total of {} particle templates (mass {}) inserted so far.",
                 self.id,
                 placed.len(),
-                crate::output::cformat::format_e(mass_this, 6),
+                eepa_deck::format_e(mass_this, 6),
                 ctx.step,
                 self.ninserted,
-                crate::output::cformat::format_e(self.massinserted, 6)
+                eepa_deck::format_e(self.massinserted, 6)
             ));
         }
         if placed.len() < n {
