@@ -13,6 +13,15 @@
 //! a no-op. Where the crate is stricter (malformed numbers such as `1.2.3`, NaN results,
 //! circular or too-deep references) it reports an error instead of going on.
 //!
+//! # Modules
+//!
+//! `line` (physical lines → logical lines → words), `substitute` (`$` substitution),
+//! `interpreter` (the command loop and the control-flow commands), `variables` (the variable
+//! store: `variable`, `next`, `-var`), `expr` (equal-style formulas), `boolean` (`if`
+//! conditions), `context` (what a formula may ask of the engine), `cformat` (C's printf
+//! conversions and `atof`, which LAMMPS' output and parsing rely on), `cli` (LIGGGHTS' command
+//! line), `error` (the one error type and where a command came from).
+//!
 //! # Limits
 //!
 //! So that no deck can hang the parser or overflow the stack: `include` nesting 64, `if`
