@@ -1,6 +1,6 @@
 //! The engine: the deck's host. It owns the scene, the fixes, computes and dumps, the step's
 //! state and the outputs, and maps each deck command to what it does: one row per command in
-//! [`Engine::execute_with`], the parsers grouped by what they build (`setup`, `atoms`, `fixes`,
+//! [`Engine::execute_with`], the parsers grouped by what they build (`setup`, `atoms`, `fix_commands`,
 //! `outputs`, `restart`), runs in `run`, and what formulas and thermo output read in `eval`.
 //! The deck front end (variables, loops, `${...}` substitution, eepa-deck) calls
 //! `execute_with(name, args)` with the words of a command after substitution; errors are one
@@ -8,7 +8,7 @@
 
 mod atoms;
 mod eval;
-mod fixes;
+mod fix_commands;
 mod outputs;
 mod restart;
 mod run;

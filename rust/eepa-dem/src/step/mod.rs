@@ -9,7 +9,7 @@
 //! runs `end_of_step` (fixes that ask the deck for values) and the checks (finiteness,
 //! stability).
 //!
-//! The step knows nothing of the deck or of what is written: the engine (`crate::engine`)
+//! The step knows nothing of the deck or of what is written: the engine
 //! drives runs, thermo output and dumps.
 
 pub mod batch;
@@ -34,6 +34,7 @@ use crate::scene::Scene;
 use contacts::PairContacts;
 use energy::Ledger;
 use fix::{Fix, FixContext};
+use fixes::gravity_of;
 use force::ParticleView;
 use neighbour::RebuildTrigger;
 
@@ -141,7 +142,7 @@ impl World<'_> {
 
     /// The gravity fixes as (group bit, acceleration), for the energy ledger.
     fn gravity(&self) -> Vec<(u32, Vec3)> {
-        fixes::gravity_of(self.fixes)
+        gravity_of(self.fixes)
     }
 }
 
