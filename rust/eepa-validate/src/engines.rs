@@ -3,11 +3,15 @@
 //! - `liggghts`: with `--model edinburgh`, Debian's `liggghts` (LIGGGHTS' native models); with
 //!   `--model eepa`, the shim's launcher `target/release/liggghts-eepa` (what
 //!   `scripts/liggghts-eepa` execs; called directly so that no run starts a cargo build).
-//! - `dem`: the mini-solver `target/release/eepa-dem`.
+//! - `dem`: the mini-solver, built into eepa-validate: `eepa-validate eepa-dem ARGS` runs
+//!   `eepa_dem::cli::main(ARGS)`, the same code as the `eepa-dem` binary, so the main job needs
+//!   no second program and always runs the solver eepa-validate was built with.
 //!
 //! Overrides: `EEPA_LIGGGHTS` (a `liggghts` binary), `EEPA_LIGGGHTS_EEPA` (the launcher),
-//! `EEPA_DEM` (the mini-solver). Otherwise the programs are looked for under
-//! `$CARGO_TARGET_DIR/release`, then `<repo>/target/release`, then on PATH.
+//! `EEPA_DEM` (a separate mini-solver binary, which then must exist). Otherwise LIGGGHTS'
+//! programs are looked for under `$CARGO_TARGET_DIR/release`, then `<repo>/target/release`,
+//! then on PATH; so is `eepa-dem` when this process is not eepa-validate (a test or another
+//! program using the library, which cannot serve the subcommand).
 
 use std::ffi::OsString;
 use std::path::{Path, PathBuf};
@@ -67,8 +71,22 @@ pub struct Engine {
     pub kind: EngineKind,
     pub model: Model,
     pub program: PathBuf,
+    /// Arguments before the deck's (the built-in mini-solver's subcommand), else none.
+    pub program_args: Vec<String>,
     /// What it is, for the report.
     pub description: String,
+}
+
+/// eepa-validate's hidden subcommand that is the mini-solver: `eepa-validate eepa-dem -in DECK`.
+pub const BUILT_IN_DEM: &str = "eepa-dem";
+
+/// The name of eepa-validate's executable (what cargo builds).
+const VALIDATE_EXE: &str = "eepa-validate";
+
+/// This process's executable, when it is eepa-validate (whose `main` serves [`BUILT_IN_DEM`]).
+fn own_validate_executable() -> Option<PathBuf> {
+    let exe = std::env::current_exe().ok()?;
+    (exe.file_name()? == VALIDATE_EXE).then_some(exe)
 }
 
 fn path_lookup(name: &str) -> Option<PathBuf> {
@@ -123,7 +141,57 @@ fn find(env: &str, candidates: &[PathBuf], path_name: Option<&str>) -> Result<Pa
     Err(looked.join(", "))
 }
 
+/// The mini-solver: the `EEPA_DEM` binary when that is set (it must then be there: a silent
+/// substitute would report another solver's numbers), else the one built into eepa-validate,
+/// else (outside eepa-validate) an `eepa-dem` binary.
+fn locate_dem(model: Model, repo: &Path) -> Result<Engine, MissingEngine> {
+    let separate = |program: PathBuf| Engine {
+        kind: EngineKind::Dem,
+        model,
+        program,
+        program_args: Vec::new(),
+        description: "eepa-dem, the Rust mini-solver".into(),
+    };
+    if let Some(program) = std::env::var_os("EEPA_DEM").map(PathBuf::from) {
+        return if is_executable(&program) {
+            Ok(separate(program))
+        } else {
+            Err(MissingEngine {
+                what: "the mini-solver named by $EEPA_DEM".into(),
+                looked: format!("$EEPA_DEM = {}", program.display()),
+                fix: "point EEPA_DEM at an eepa-dem binary (cargo build --release -p eepa-dem), or unset it to run the mini-solver built into eepa-validate".into(),
+            })
+        };
+    }
+    if let Some(program) = own_validate_executable() {
+        return Ok(Engine {
+            program_args: vec![BUILT_IN_DEM.into()],
+            description: "eepa-dem, the Rust mini-solver (built into eepa-validate)".into(),
+            ..separate(program)
+        });
+    }
+    find("EEPA_DEM", &target_candidates(repo, "eepa-dem"), Some("eepa-dem"))
+        .map(separate)
+        .map_err(|looked| MissingEngine {
+            what: "the mini-solver eepa-dem".into(),
+            looked,
+            fix: "run it through eepa-validate (cargo run --release -p eepa-validate -- ...), or build it: cargo build --release -p eepa-dem".into(),
+        })
+}
+
 impl Engine {
+    /// What stands for an engine that is not there while nothing is run (`--analyse-only`):
+    /// it has no program, and `description` says so in the report.
+    pub fn not_located(kind: EngineKind, model: Model, description: String) -> Engine {
+        Engine {
+            kind,
+            model,
+            program: PathBuf::new(),
+            program_args: Vec::new(),
+            description,
+        }
+    }
+
     /// Finds the program that runs `model` decks in `kind`.
     pub fn locate(kind: EngineKind, model: Model, repo: &Path) -> Result<Engine, MissingEngine> {
         match (kind, model) {
@@ -132,6 +200,7 @@ impl Engine {
                     kind,
                     model,
                     program,
+                    program_args: Vec::new(),
                     description: "Debian's LIGGGHTS 3.8 (native model)".into(),
                 })
                 .map_err(|looked| MissingEngine {
@@ -145,6 +214,7 @@ impl Engine {
                         kind,
                         model,
                         program,
+                        program_args: Vec::new(),
                         description: "Debian's LIGGGHTS 3.8 with the eepa shim (scripts/liggghts-eepa launcher)".into(),
                     })
                     .map_err(|looked| MissingEngine {
@@ -153,19 +223,16 @@ impl Engine {
                         fix: "build it: scripts/install-deps && cargo build --release -p eepa-liggghts".into(),
                     })
             }
-            (EngineKind::Dem, _) => find("EEPA_DEM", &target_candidates(repo, "eepa-dem"), Some("eepa-dem"))
-                .map(|program| Engine {
-                    kind,
-                    model,
-                    program,
-                    description: "eepa-dem, the Rust mini-solver".into(),
-                })
-                .map_err(|looked| MissingEngine {
-                    what: "the mini-solver eepa-dem".into(),
-                    looked,
-                    fix: "build it: cargo build --release -p eepa-dem".into(),
-                }),
+            (EngineKind::Dem, _) => locate_dem(model, repo),
         }
+    }
+
+    /// The program and its leading arguments, as the report names them.
+    pub fn program_line(&self) -> String {
+        std::iter::once(self.program.display().to_string())
+            .chain(self.program_args.iter().cloned())
+            .collect::<Vec<_>>()
+            .join(" ")
     }
 
     /// The command that runs `deck` (a file of the decks' folder, which is the working
@@ -189,6 +256,7 @@ impl Engine {
         } else {
             self.program.clone().into()
         };
+        args.extend(self.program_args.iter().map(OsString::from));
         args.push("-in".into());
         args.push(deck.into());
         for (name, value) in vars {
@@ -251,6 +319,7 @@ mod tests {
             kind: EngineKind::Liggghts,
             model: Model::Edinburgh,
             program: "/usr/bin/liggghts".into(),
+            program_args: Vec::new(),
             description: String::new(),
         };
         let vars = vec![
@@ -289,21 +358,36 @@ mod tests {
     }
 
     #[test]
-    fn missing_engine_names_its_build_command() {
+    fn built_in_mini_solver_runs_as_a_subcommand_of_eepa_validate() {
+        let e = Engine {
+            kind: EngineKind::Dem,
+            model: Model::Eepa,
+            program: "/t/eepa-validate".into(),
+            program_args: vec![BUILT_IN_DEM.into()],
+            description: String::new(),
+        };
+        let vars = [("scale".to_string(), "ci".to_string())];
+        let cmd = e.command(Path::new("/decks"), "in.fill", &vars, Path::new("/l"), 1, 1);
+        assert_eq!(
+            shell_line(&cmd),
+            "cd /decks && RAYON_NUM_THREADS=1 /t/eepa-validate eepa-dem -in in.fill -var scale ci -log /l"
+        );
+        assert_eq!(e.program_line(), "/t/eepa-validate eepa-dem");
+    }
+
+    #[test]
+    fn a_missing_eepa_dem_override_is_an_error_not_a_substitute() {
         let repo = tempfile::tempdir().unwrap();
-        // only the override and the repo's own target are looked at for the mini-solver when
-        // nothing is on PATH under that name
         std::env::set_var("EEPA_DEM", repo.path().join("nothing"));
-        match Engine::locate(EngineKind::Dem, Model::Eepa, repo.path()) {
-            Err(e) => {
-                assert!(
-                    e.to_string().contains("cargo build --release -p eepa-dem"),
-                    "{e}"
-                );
-                assert!(e.looked.contains("$EEPA_DEM"), "{e}");
-            }
-            Ok(found) => assert!(found.program.ends_with("eepa-dem"), "{found:?}"),
-        }
+        let located = Engine::locate(EngineKind::Dem, Model::Eepa, repo.path());
         std::env::remove_var("EEPA_DEM");
+        match located {
+            Err(e) => {
+                assert!(e.looked.contains("$EEPA_DEM"), "{e}");
+                assert!(e.to_string().contains("cargo build --release -p eepa-dem"), "{e}");
+                assert!(e.to_string().contains("unset it"), "{e}");
+            }
+            Ok(found) => panic!("a missing $EEPA_DEM was replaced by {found:?}"),
+        }
     }
 }

@@ -2,6 +2,9 @@
 //!
 //! Exit status: 0 when the engines agree within K noise floors, 1 when they do not (or nothing
 //! could be compared), 2 when the test could not be run.
+//!
+//! `eepa-validate eepa-dem ARGS` (not in the help) is the mini-solver itself, `eepa-dem ARGS`
+//! with its own exit status: the harness runs the `dem` engine through it (engines.rs).
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -10,7 +13,7 @@ use clap::{Parser, Subcommand};
 
 mod study_cli;
 
-use eepa_validate::engines::{EngineKind, Model};
+use eepa_validate::engines::{EngineKind, Model, BUILT_IN_DEM};
 use eepa_validate::pipeline::{execute, Config, EngineSpec, NoiseMethod};
 use eepa_validate::{compare, find_repo, report};
 
@@ -91,6 +94,10 @@ struct Args {
 }
 
 fn main() -> ExitCode {
+    // The mini-solver reads LIGGGHTS' command line (`-in`, `-var`), which clap must not see.
+    if std::env::args_os().nth(1).is_some_and(|a| a == BUILT_IN_DEM) {
+        return eepa_dem::cli::main(std::env::args().skip(2).collect());
+    }
     let cli = Cli::parse();
     let args = match cli.command {
         Command::Consolidation(args) => args,

@@ -151,12 +151,11 @@ pub fn plan(config: &Config) -> Result<Vec<Pipeline>> {
     let mut locate = |kind: EngineKind| match Engine::locate(kind, config.model, &config.repo) {
         Ok(e) => Some(e),
         // Analysing runs made earlier needs no engine.
-        Err(m) if config.analyse_only => Some(Engine {
+        Err(m) if config.analyse_only => Some(Engine::not_located(
             kind,
-            model: config.model,
-            program: PathBuf::new(),
-            description: format!("{} (not located here: {})", kind.name(), m.what),
-        }),
+            config.model,
+            format!("{} (not located here: {})", kind.name(), m.what),
+        )),
         Err(m) => {
             if !missing.contains(&m) {
                 missing.push(m);

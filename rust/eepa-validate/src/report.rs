@@ -894,7 +894,7 @@ pub fn summary_markdown(outcome: &Outcome) -> String {
             "- `{}`: {} — `{}`; np {}; {}",
             p.label,
             p.engine.description,
-            p.engine.program.display(),
+            p.engine.program_line(),
             p.np,
             if banners.is_empty() {
                 "no version banner in its logs".into()

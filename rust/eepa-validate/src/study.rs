@@ -1313,12 +1313,11 @@ pub fn execute(config: StudyConfig) -> Result<StudyOutcome> {
     for &kind in &config.engines {
         match Engine::locate(kind, config.model, &config.repo) {
             Ok(e) => engines.push(e),
-            Err(_) if config.analyse_only => engines.push(Engine {
+            Err(_) if config.analyse_only => engines.push(Engine::not_located(
                 kind,
-                model: config.model,
-                program: PathBuf::new(),
-                description: format!("{} (not located)", kind.name()),
-            }),
+                config.model,
+                format!("{} (not located)", kind.name()),
+            )),
             Err(m) => missing.push(m.to_string()),
         }
     }
