@@ -164,9 +164,10 @@ fn locate_dem(model: Model, repo: &Path) -> Result<Engine, MissingEngine> {
         };
     }
     if let Some(program) = own_validate_executable() {
+        // The same description as the separate binary's: it is the same solver; the program
+        // line and every command name the subcommand.
         return Ok(Engine {
             program_args: vec![BUILT_IN_DEM.into()],
-            description: "eepa-dem, the Rust mini-solver (built into eepa-validate)".into(),
             ..separate(program)
         });
     }

@@ -2,11 +2,12 @@
 //! engines from one packing, the noise floor of an engine against itself, the cross-engine
 //! difference in units of that floor, and a report (curves as CSV, PNG plots, summary.md).
 //!
-//! The modules follow the data flow: `engines` and `runner` run the decks, `records` and
-//! `packing` read what they wrote, `curves` and `analysis` turn records into the test's
-//! quantities, `compare` measures the floor and the differences, `paper` holds the paper's
-//! numbers, `report` and `plot` write the report; `pipeline` strings it all together; `study` sweeps it over time steps and
-//! settings (speed against error).
+//! The modules follow the data flow: `engines` and `runner` run the decks (`process`: the
+//! child's CPU time and a polite stop), `records` and `packing` read what they wrote, `curves`
+//! and `analysis` turn records into the test's quantities, `compare` measures the floor and the
+//! differences, `paper` holds the paper's numbers, `report` and `plot` write the report;
+//! `pipeline` strings it all together; `study` sweeps it over time steps and settings (speed
+//! against error).
 
 pub mod analysis;
 pub mod compare;
@@ -16,6 +17,7 @@ pub mod packing;
 pub mod paper;
 pub mod pipeline;
 pub mod plot;
+pub mod process;
 pub mod records;
 pub mod report;
 pub mod resume;

@@ -324,6 +324,31 @@ fn has_version_number(text: &str) -> bool {
         })
 }
 
+/// (step, atoms) of every thermo line of a LIGGGHTS-style log (`Step Atoms ...` headers, then
+/// rows of numbers).
+pub fn thermo_atoms(log: &str) -> Vec<(f64, f64)> {
+    let mut rows = Vec::new();
+    let mut columns: Option<(usize, usize, usize)> = None;
+    for line in log.lines() {
+        let words: Vec<&str> = line.split_whitespace().collect();
+        if words.first() == Some(&"Step") {
+            columns = words
+                .iter()
+                .position(|w| *w == "Atoms")
+                .map(|c| (0, c, words.len()));
+            continue;
+        }
+        let Some((step, atoms, n)) = columns else { continue };
+        let values: Option<Vec<f64>> = words.iter().map(|w| w.parse::<f64>().ok()).collect();
+        match values {
+            Some(v) if v.len() == n => rows.push((v[step], v[atoms])),
+            // Any other line ends the thermo block.
+            _ => columns = None,
+        }
+    }
+    rows
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -2,7 +2,7 @@
 //! missing ones run (after an interruption, or to add a pipeline to runs made earlier).
 //!
 //! A stage is done when its folder holds the completion record (`run.json`, the stage's
-//! RunRecord, written by the runner when the engine exited 0) or, for runs made before the
+//! RunRecord, written by `runner` when the engine exited 0) or, for runs made before the
 //! record existed, when its log and outputs are complete:
 //! - fill: `packing.data` reads as a packing with at least one sphere;
 //! - consolidation: `consolidation.txt`, a `level_L.platen` and the deck's `consolidation: L kPa
@@ -16,40 +16,9 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result};
-
 use crate::curves::LEVELS_KPA;
 use crate::records;
-use crate::runner::RunRecord;
-
-/// The completion record a successful run leaves in its folder.
-pub const RECORD_FILE: &str = "run.json";
-
-/// Writes `record` as `dir/run.json`.
-pub fn write_record(dir: &Path, record: &RunRecord) -> Result<()> {
-    let path = dir.join(RECORD_FILE);
-    let text = serde_json::to_string_pretty(record)?;
-    std::fs::write(&path, text + "\n").with_context(|| format!("writing {}", path.display()))
-}
-
-/// The completion record in `dir`, if there is one of a successful run.
-pub fn read_record(dir: &Path) -> Option<RunRecord> {
-    let text = std::fs::read_to_string(dir.join(RECORD_FILE)).ok()?;
-    serde_json::from_str::<RunRecord>(&text)
-        .ok()
-        .filter(|r| r.ok())
-}
-
-/// Removes a completion record (before a stage is run again in its folder).
-pub fn clear_record(dir: &Path) -> Result<()> {
-    let path = dir.join(RECORD_FILE);
-    match std::fs::remove_file(&path) {
-        Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
-            Err(e).with_context(|| format!("removing {}", path.display()))
-        }
-        _ => Ok(()),
-    }
-}
+use crate::runner::{read_record, RunRecord};
 
 fn read(path: &Path) -> String {
     std::fs::read_to_string(path).unwrap_or_default()
@@ -169,6 +138,7 @@ pub fn reused_record(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::runner::{clear_record, write_record};
 
     fn state(consolidation: bool, unconfined: [bool; 4], restarts: [bool; 4]) -> PipelineState {
         PipelineState {

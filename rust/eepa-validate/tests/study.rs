@@ -131,7 +131,7 @@ fn thermo_rows_and_error_lines_are_read_from_logs() {
     let log = "Step Atoms KinEng\n0 400 1.0\n10 399 2.0\nLoop time of 1 on 1 procs\n\
                print \"Step Atoms\"\n5 6\nStep Atoms KinEng c_x\n20 398 1 2\n";
     // the echoed print is a header with one known column and no rows after it
-    assert_eq!(study::thermo_atoms(log), vec![(0.0, 400.0), (10.0, 399.0), (20.0, 398.0)]);
+    assert_eq!(eepa_validate::records::thermo_atoms(log), vec![(0.0, 400.0), (10.0, 399.0), (20.0, 398.0)]);
     assert_eq!(study::first_loss(log, 400), Some((10.0, 399.0)));
     assert_eq!(study::first_loss(log, 398), None);
     assert_eq!(
