@@ -32,7 +32,8 @@ fn ci_consolidation_cross_engine() {
             vec![EngineKind::Liggghts],
         )
     };
-    for kind in kinds {
+    // The mini-solver is built into the eepa-validate under test; only LIGGGHTS can be missing.
+    for kind in kinds.into_iter().filter(|&k| k != EngineKind::Dem) {
         if let Err(missing) = Engine::locate(kind, model, &repo) {
             panic!("{missing}");
         }

@@ -289,12 +289,10 @@ fn study_command_reports_recorded_points() {
 /// decks through -var with the schedule scaled to it.
 #[test]
 fn study_smoke_run_of_the_mini_solver_at_one_step() {
-    let repo = eepa_validate::compiled_repo();
-    if let Err(missing) = eepa_validate::engines::Engine::locate(EngineKind::Dem, Model::Eepa, &repo) {
-        panic!("{missing}");
-    }
+    // The mini-solver is the one built into the eepa-validate under test.
     let out = tempfile::tempdir().unwrap();
     let run = Command::new(env!("CARGO_BIN_EXE_eepa-validate"))
+        .env_remove("EEPA_DEM")
         .args(["study", "--scale", "ci", "--engines", "dem", "--dt", "4", "--no-twin", "--fill-dt", "", "--out"])
         .arg(out.path())
         .output()
@@ -315,4 +313,5 @@ fn study_smoke_run_of_the_mini_solver_at_one_step() {
     let stages = std::fs::read_to_string(out.path().join("runs/dem/paper/dt_4us/stages.csv")).unwrap();
     assert_eq!(stages.lines().count(), 1 + 5, "{stages}");
     assert!(stages.contains("-var dt 4e-6 -var chunk 250 -var recevery 125"), "{stages}");
+    assert!(stages.contains("eepa-validate eepa-dem -in in.consolidate"), "{stages}");
 }
