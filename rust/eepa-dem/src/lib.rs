@@ -4,7 +4,8 @@
 //! project's contact law and LIGGGHTS' own native models, and writes what LIGGGHTS would.
 //!
 //! Module map, top to bottom: each layer imports only the layers below it (see DESIGN.md).
-//! - `main.rs`: the command line;
+//! - [`cli`]: the `eepa-dem` command line (`main.rs` calls it; a library function, so that
+//!   eepa-validate can run the mini-solver from its own executable);
 //! - [`engine`]: the host of the deck front end (the `eepa-deck` crate): the command table,
 //!   one row per deck command, the command parsers, runs, and what formulas see of the engine;
 //! - [`output`]: thermo lines, computes, dumps (they read the scene);
@@ -17,6 +18,7 @@
 
 #![allow(clippy::neg_cmp_op_on_partial_ord, clippy::too_many_arguments, clippy::needless_range_loop)]
 
+pub mod cli;
 pub mod codec;
 pub mod console;
 pub mod engine;

@@ -131,7 +131,7 @@ fn thermo_rows_and_error_lines_are_read_from_logs() {
     let log = "Step Atoms KinEng\n0 400 1.0\n10 399 2.0\nLoop time of 1 on 1 procs\n\
                print \"Step Atoms\"\n5 6\nStep Atoms KinEng c_x\n20 398 1 2\n";
     // the echoed print is a header with one known column and no rows after it
-    assert_eq!(study::thermo_atoms(log), vec![(0.0, 400.0), (10.0, 399.0), (20.0, 398.0)]);
+    assert_eq!(eepa_validate::records::thermo_atoms(log), vec![(0.0, 400.0), (10.0, 399.0), (20.0, 398.0)]);
     assert_eq!(study::first_loss(log, 400), Some((10.0, 399.0)));
     assert_eq!(study::first_loss(log, 398), None);
     assert_eq!(
@@ -289,12 +289,10 @@ fn study_command_reports_recorded_points() {
 /// decks through -var with the schedule scaled to it.
 #[test]
 fn study_smoke_run_of_the_mini_solver_at_one_step() {
-    let repo = eepa_validate::compiled_repo();
-    if let Err(missing) = eepa_validate::engines::Engine::locate(EngineKind::Dem, Model::Eepa, &repo) {
-        panic!("{missing}");
-    }
+    // The mini-solver is the one built into the eepa-validate under test.
     let out = tempfile::tempdir().unwrap();
     let run = Command::new(env!("CARGO_BIN_EXE_eepa-validate"))
+        .env_remove("EEPA_DEM")
         .args(["study", "--scale", "ci", "--engines", "dem", "--dt", "4", "--no-twin", "--fill-dt", "", "--out"])
         .arg(out.path())
         .output()
@@ -315,4 +313,5 @@ fn study_smoke_run_of_the_mini_solver_at_one_step() {
     let stages = std::fs::read_to_string(out.path().join("runs/dem/paper/dt_4us/stages.csv")).unwrap();
     assert_eq!(stages.lines().count(), 1 + 5, "{stages}");
     assert!(stages.contains("-var dt 4e-6 -var chunk 250 -var recevery 125"), "{stages}");
+    assert!(stages.contains("eepa-validate eepa-dem -in in.consolidate"), "{stages}");
 }
