@@ -12,7 +12,8 @@
  *    vn = (vi - vj).en, so vn < 0 while the bodies approach (LIGGGHTS' sign convention).
  *  - Every function returns an eepa_status; EEPA_OK is 0. On error nothing is written to the
  *    output struct or the history, and eepa_last_error() gives a one-line message that names
- *    the offending parameter or input and the rule it broke.
+ *    the offending parameter or input and the rule it broke; for a parameter,
+ *    eepa_last_error_param() gives it as an eepa_param code.
  *  - No function ever aborts or unwinds into the caller: a Rust panic is caught and reported
  *    as EEPA_ERR_INTERNAL. A null pointer is answered with EEPA_ERR_NULL_POINTER.
  *  - Functions are thread-safe; eepa_last_error() is per thread.
@@ -28,7 +29,7 @@ extern "C" {
 
 /* Bumped on every incompatible change of a struct or function below. Callers compare it
  * with eepa_abi_version() at start-up and refuse to run on a mismatch. */
-#define EEPA_ABI_VERSION 1u
+#define EEPA_ABI_VERSION 2u
 
 /* Most history doubles any configuration needs (see eepa_history_size). */
 #define EEPA_MAX_HISTORY 7u
@@ -77,6 +78,25 @@ typedef enum eepa_friction_limit {
     EEPA_FRICTION_EEPA = 1      /* mu |Fn + kadh delta^chi - f0| (Thakur et al. 2014) */
 } eepa_friction_limit;
 
+/* A field of eepa_params: which one a failed eepa_prepare was about (eepa_last_error_param). */
+typedef enum eepa_param {
+    EEPA_PARAM_NONE = 0,                  /* the last failure was not about a parameter */
+    EEPA_PARAM_LOADING_STIFFNESS = 1,
+    EEPA_PARAM_UNLOADING_STIFFNESS = 2,
+    EEPA_PARAM_ADHESION_STIFFNESS = 3,
+    EEPA_PARAM_OVERLAP_EXPONENT = 4,
+    EEPA_PARAM_ADHESION_EXPONENT = 5,
+    EEPA_PARAM_PULL_OFF_FORCE = 6,
+    EEPA_PARAM_RESTITUTION = 7,
+    EEPA_PARAM_TANGENTIAL_STIFFNESS_RATIO = 8,
+    EEPA_PARAM_FRICTION = 9,
+    EEPA_PARAM_ROLLING_FRICTION = 10,
+    EEPA_PARAM_TANGENTIAL_MODEL = 11,
+    EEPA_PARAM_ROLLING_MODEL = 12,
+    EEPA_PARAM_FRICTION_LIMIT = 13,
+    EEPA_PARAM_TANGENTIAL_DAMPING = 14
+} eepa_param;
+
 /* Branch of the hysteretic normal law the contact was on after the last call. */
 typedef enum eepa_branch {
     EEPA_BRANCH_SEPARATED = 0,  /* overlap <= 0: no force, history reset */
@@ -103,16 +123,17 @@ typedef struct eepa_params {
     int32_t tangential_damping;        /* 1: viscous tangential damping while sticking (LIGGGHTS default) */
 } eepa_params;
 
-/* Validated parameters with the constants derived from them. Filled only by eepa_prepare;
- * treat as read-only. `magic` marks a filled struct. */
+/* Doubles of storage eepa_prepared keeps for the validated law. */
+#define EEPA_PREPARED_LAW_DOUBLES 32u
+
+/* The validated law of one type pair: filled only by eepa_prepare, which validates the
+ * parameters once and keeps the law it derives from them (kernel constants, exponent shape,
+ * sub-models) in `law`, in the library's own form, so that no call derives them again.
+ * Copy it whole (assignment, memcpy); never write into it. `magic` marks a filled struct. */
 typedef struct eepa_prepared {
-    eepa_params params;
-    double adhesion_exponent;          /* chi after defaulting */
-    double damping_factor;             /* 4 / (1 + (pi / ln e)^2): gamma = sqrt(factor m* k) */
-    double adhesive_update;            /* (k2 + kadh) / (k2 - k1), or 0 when k2 == k1 */
-    double inverse_exponent;           /* 1 / n */
     uint32_t history_size;             /* doubles of history per contact */
     uint32_t magic;
+    double law[EEPA_PREPARED_LAW_DOUBLES]; /* opaque */
 } eepa_prepared;
 
 /* One normal contact: what the normal law needs. */
@@ -124,8 +145,12 @@ typedef struct eepa_normal_input {
 
 typedef struct eepa_normal_output {
     double force;                /* total normal force Fn = f_hys + f0 + damping, N */
+    double friction_normal_force;/* the normal force that bounds the tangential and rolling
+                                  * models (LIGGGHTS' sidata.Fn), N: `force`, or with
+                                  * EEPA_FRICTION_EEPA Fn + kadh delta^chi - f0 */
     double elastic_force;        /* f_hys + f0 (no damping), N */
-    double adhesion_force;       /* kadh delta^chi, N (the magnitude of the adhesive limit) */
+    double adhesion_force;       /* kadh delta^chi, N (the magnitude of the adhesive limit; 0 on
+                                  * the virgin branch unless EEPA_FRICTION_EEPA needs it) */
     double normal_stiffness;     /* kn that LIGGGHTS rolling models use: k1, N/m^n */
     double tangential_stiffness; /* kT = ratio k1, N/m */
     double normal_damping;       /* gamma_n, kg/s */
@@ -186,22 +211,26 @@ const char *eepa_status_message(int32_t status);
 /* The detailed message of this thread's last failed call ("" if none); valid until the next
  * call on this thread. Never NULL. */
 const char *eepa_last_error(void);
+/* The eepa_param the last failed call on this thread was about (EEPA_PARAM_NONE if none). */
+int32_t eepa_last_error_param(void);
 
 /* Default parameters: the paper's Table 1 (k1 1e3, k2 2.5e4, kadh 600 N/m, n = chi = 1,
  * kT/k1 = 2/7, mu 0.7, mu_r 0.85 EDEM form, e = 1, tangential history). */
 int32_t eepa_default_params(eepa_params *out);
 
 /* Validate `params` and fill `out`. Rules: every value finite; k1 > 0; k2 >= k1; kadh >= 0;
- * n > 0; chi >= 0 (0 = n); 0 < e <= 1; ratio > 0; mu, mu_r >= 0; enum values known. */
+ * n > 0; chi >= 0 (0 = n); 0 < e <= 1; ratio > 0; mu, mu_r >= 0; enum values known. A
+ * broken rule returns EEPA_ERR_INVALID_PARAM, with the field in eepa_last_error_param(). */
 int32_t eepa_prepare(const eepa_params *params, eepa_prepared *out);
 
 /* Doubles of contact history a contact needs with these parameters (<= EEPA_MAX_HISTORY),
- * and the name and unit of each ("max_overlap [m]", "shear_x [m]", ...). History starts as
- * all zeros for a new contact. Seen from the other body of the pair, the maximum overlap is
- * the same value, while the shear displacement and the rolling spring torque change sign
- * (LIGGGHTS hosts: register the first with newton flag "0", the others with "1"). */
+ * the name and unit of each ("max_overlap [m]", "shear_x [m]", ...), and whether each
+ * changes sign seen from the other body of the pair (`flips` 1: the shear displacement and
+ * the rolling spring torque; 0: the maximum overlap; LIGGGHTS hosts register a value with
+ * that newton flag). History starts as all zeros for a new contact. */
 int32_t eepa_history_size(const eepa_prepared *prepared, uint32_t *count);
 int32_t eepa_history_name(const eepa_prepared *prepared, uint32_t index, const char **name);
+int32_t eepa_history_flips(const eepa_prepared *prepared, uint32_t index, int32_t *flips);
 
 /* Normal force of one contact. `history` points at eepa_history_size doubles (only slot 0,
  * the maximum overlap, is read and written here). */
@@ -209,12 +238,14 @@ int32_t eepa_normal_force(const eepa_prepared *prepared, const eepa_normal_input
                           double *history, eepa_normal_output *out);
 
 /* The whole particle-particle contact: normal, tangential and rolling parts, with the same
- * kinematics as LIGGGHTS' default surface model. */
+ * kinematics as LIGGGHTS' default surface model, assembled as LIGGGHTS + eepa and eepa-dem
+ * assemble it (the tangential and rolling models read friction_normal_force). */
 int32_t eepa_contact(const eepa_prepared *prepared, const eepa_contact_input *input,
                      double *history, eepa_contact_output *out);
 
 /* Rolling torque of the configured rolling model. `history` is the rolling part of the
- * history (3 doubles for epsd2, may be NULL otherwise). */
+ * history (3 doubles for epsd2, may be NULL otherwise). At a wall (radius_j <= 0) cdt and
+ * epsd2 resist omega_i (pass LIGGGHTS' contact spin there for LIGGGHTS' wall form). */
 int32_t eepa_rolling_torque(const eepa_prepared *prepared, const eepa_rolling_input *input,
                             double *history, eepa_rolling_output *out);
 

@@ -44,55 +44,23 @@ EEPA_PAIR_PROPERTY(createRestitution, RESTITUTION)
 
 namespace {
 
-/* eepa_params field (as eepa_last_error() names it) -> the deck property that set it. */
-struct FieldProperty {
-    const char *field;
-    const char *property;
-};
-
-const FieldProperty FIELD_PROPERTIES[] = {
-    {"loading_stiffness", "eepaLoadingStiffness"},
-    {"unloading_stiffness", "eepaUnloadingStiffness"},
-    {"adhesion_stiffness", "eepaAdhesionStiffness"},
-    {"overlap_exponent", "eepaOverlapExponent"},
-    {"adhesion_exponent", "eepaAdhesionExponent"},
-    {"pull_off_force", "eepaPullOffForce"},
-    {"tangential_stiffness_ratio", "eepaTangentialStiffnessRatio"},
-    {"restitution", "coefficientRestitution"},
-    {"rolling_friction", "coefficientRollingFriction"},
-    {"friction", "coefficientFriction"},
-};
-
-bool is_word_char(char c)
+/* The deck property that sets a field of eepa_params (eepa_last_error_param's code), or NULL
+ * for a field no property sets (the sub-model choices come from the pair style's words). */
+const char *deck_property(int32_t param)
 {
-    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
-}
-
-/* Position of `word` in `text` as a whole identifier, or npos. */
-size_t find_word(const std::string &text, const char *word)
-{
-    const size_t len = std::strlen(word);
-    for (size_t at = text.find(word); at != std::string::npos; at = text.find(word, at + 1)) {
-        const bool starts = at == 0 || !is_word_char(text[at - 1]);
-        const bool ends = at + len >= text.size() || !is_word_char(text[at + len]);
-        if (starts && ends) return at;
+    switch (param) {
+    case EEPA_PARAM_LOADING_STIFFNESS: return LOADING_STIFFNESS;
+    case EEPA_PARAM_UNLOADING_STIFFNESS: return UNLOADING_STIFFNESS;
+    case EEPA_PARAM_ADHESION_STIFFNESS: return ADHESION_STIFFNESS;
+    case EEPA_PARAM_OVERLAP_EXPONENT: return OVERLAP_EXPONENT;
+    case EEPA_PARAM_ADHESION_EXPONENT: return ADHESION_EXPONENT;
+    case EEPA_PARAM_PULL_OFF_FORCE: return PULL_OFF_FORCE;
+    case EEPA_PARAM_TANGENTIAL_STIFFNESS_RATIO: return TANGENTIAL_STIFFNESS_RATIO;
+    case EEPA_PARAM_RESTITUTION: return RESTITUTION;
+    case EEPA_PARAM_FRICTION: return "coefficientFriction";
+    case EEPA_PARAM_ROLLING_FRICTION: return "coefficientRollingFriction";
+    default: return NULL;
     }
-    return std::string::npos;
-}
-
-/* The deck property a validation message is about: the field it names first. */
-const char *property_named_in(const std::string &message)
-{
-    const char *property = NULL;
-    size_t first = std::string::npos;
-    for (size_t k = 0; k < sizeof(FIELD_PROPERTIES) / sizeof(FIELD_PROPERTIES[0]); k++) {
-        const size_t at = find_word(message, FIELD_PROPERTIES[k].field);
-        if (at < first) {
-            first = at;
-            property = FIELD_PROPERTIES[k].property;
-        }
-    }
-    return property;
 }
 
 bool library_announced = false;
@@ -140,6 +108,24 @@ void check_library(LAMMPS_NS::LAMMPS *lmp)
     }
 }
 
+const char *newton_flag(LAMMPS_NS::LAMMPS *lmp, uint32_t index)
+{
+    // The law's own history layout does not depend on the values of the parameters: the
+    // defaults, with no tangential or rolling model, give the normal law's share.
+    eepa_params params;
+    eepa_prepared prepared;
+    int32_t flips = 0;
+    eepa_default_params(&params);
+    params.tangential_model = EEPA_TANGENTIAL_OFF;
+    params.rolling_model = EEPA_ROLLING_OFF;
+    if (eepa_prepare(&params, &prepared) != EEPA_OK || eepa_history_flips(&prepared, index, &flips) != EEPA_OK) {
+        std::ostringstream message;
+        message << "eepa: the contact law did not declare history value " << index << ": " << eepa_last_error();
+        lmp->error->all(FLERR, message.str().c_str());
+    }
+    return flips ? "1" : "0";
+}
+
 void PreparedTable::resize(int max_type)
 {
     stride_ = max_type + 1;
@@ -156,7 +142,7 @@ void PreparedTable::prepare(LAMMPS_NS::LAMMPS *lmp, const char *model, int itype
     if (status == EEPA_OK) return;
 
     const std::string detail = eepa_last_error();
-    const char *property = property_named_in(detail);
+    const char *property = deck_property(eepa_last_error_param());
     std::ostringstream message;
     message << "eepa (" << model << "): type pair " << itype << " " << jtype << ": ";
     if (property)

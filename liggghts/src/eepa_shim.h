@@ -49,6 +49,11 @@ MatrixProperty *createRestitution(PropertyRegistry &registry, const char *caller
  * eepa model's constructor, so a run that names no eepa model never hears of it. */
 void check_library(LAMMPS_NS::LAMMPS *lmp);
 
+/* LIGGGHTS' newton flag ("1": the value changes sign when the pair is stored from the other
+ * side; "0": it does not) of the normal law's history value `index`, as the law declares it
+ * (eepa_history_flips). */
+const char *newton_flag(LAMMPS_NS::LAMMPS *lmp, uint32_t index);
+
 /* Validated parameters of every type pair 1..max_type, filled at init. */
 class PreparedTable {
 public:

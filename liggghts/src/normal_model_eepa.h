@@ -48,11 +48,11 @@ public:
     {
         EepaShim::check_library(lmp);
         // The law's whole state is the maximum overlap of the contact (eepa_normal_force
-        // reads and writes only history slot 0); LIGGGHTS migrates it with the atoms.
-        // Newton flag "0": the value is the same seen from either body. (With "1", as
+        // reads and writes only history slot 0); LIGGGHTS migrates it with the atoms. The
+        // law declares it the same seen from either body (newton flag "0"; with "1", as
         // edinburgh registers its deltaMax, LIGGGHTS hands the partner -deltaMax whenever the
-        // pair is stored from the other side, after a neighbour rebuild or an exchange.)
-        history_offset = hsetup->add_history_value("eepaMaxOverlap", "0");
+        // pair is stored from the other side, after a neighbour rebuild or an exchange).
+        history_offset = hsetup->add_history_value("eepaMaxOverlap", EepaShim::newton_flag(lmp, 0));
     }
 
     void registerSettings(Settings &settings)
@@ -143,8 +143,11 @@ public:
 
         if (sidata.contact_flags) *sidata.contact_flags |= CONTACT_NORMAL_MODEL;
 
+        // LIGGGHTS' tangential and rolling models bound their forces by mu |sidata.Fn|: the law
+        // gives the normal force they should read (Fn itself, or with eepaFrictionLimit the
+        // EEPA limit's Fn + kadh delta^chi - f0, Thakur et al. 2014). The force applied is Fn.
         const double Fn = out.force;
-        sidata.Fn = Fn;
+        sidata.Fn = out.friction_normal_force;
         sidata.kn = out.normal_stiffness;
         sidata.kt = out.tangential_stiffness;
         sidata.gamman = out.normal_damping;
@@ -164,12 +167,6 @@ public:
             j_forces.delta_F[1] = -i_forces.delta_F[1];
             j_forces.delta_F[2] = -i_forces.delta_F[2];
         }
-
-        // LIGGGHTS' tangential and rolling models bound their forces by mu |sidata.Fn|. The
-        // EEPA limit (Thakur et al. 2014) measures the normal force from the adhesive limit:
-        // mu |Fn + kadh delta^chi - f0|. The force applied above is unchanged.
-        if (eepa_friction_limit)
-            sidata.Fn = Fn + out.adhesion_force - law.params.pull_off_force;
     }
 
     void surfacesClose(SurfacesCloseData &scdata, ForceData &, ForceData &)

@@ -1,9 +1,7 @@
 //! Between the C structs of the header and the law's Rust types, with the input checks the
 //! boundary makes before any kernel runs.
 
-use std::ffi::{c_char, CStr};
-
-use eepa_law::{Branch, FrictionLimit, Law, NormalLaw, NormalParams, PairParams, RollingModel, Shape, TangentialModel, Vec3};
+use eepa_law::{Branch, FrictionLimit, Law, NormalParams, PairParams, Param, RollingModel, TangentialModel, Vec3};
 
 use crate::ffi::*;
 use crate::guard::Error;
@@ -42,30 +40,55 @@ pub fn params_to_c(p: &PairParams) -> eepa_params {
     }
 }
 
+/// The eepa_param code of a law parameter: the numbers are the same (checked below).
+fn param_code(p: Param) -> eepa_param {
+    p as i32 as eepa_param
+}
+
+const _: () = {
+    assert!(Param::LoadingStiffness as u32 == eepa_param_EEPA_PARAM_LOADING_STIFFNESS);
+    assert!(Param::UnloadingStiffness as u32 == eepa_param_EEPA_PARAM_UNLOADING_STIFFNESS);
+    assert!(Param::AdhesionStiffness as u32 == eepa_param_EEPA_PARAM_ADHESION_STIFFNESS);
+    assert!(Param::OverlapExponent as u32 == eepa_param_EEPA_PARAM_OVERLAP_EXPONENT);
+    assert!(Param::AdhesionExponent as u32 == eepa_param_EEPA_PARAM_ADHESION_EXPONENT);
+    assert!(Param::PullOffForce as u32 == eepa_param_EEPA_PARAM_PULL_OFF_FORCE);
+    assert!(Param::Restitution as u32 == eepa_param_EEPA_PARAM_RESTITUTION);
+    assert!(Param::TangentialStiffnessRatio as u32 == eepa_param_EEPA_PARAM_TANGENTIAL_STIFFNESS_RATIO);
+    assert!(Param::Friction as u32 == eepa_param_EEPA_PARAM_FRICTION);
+    assert!(Param::RollingFriction as u32 == eepa_param_EEPA_PARAM_ROLLING_FRICTION);
+    assert!(Param::TangentialModel as u32 == eepa_param_EEPA_PARAM_TANGENTIAL_MODEL);
+    assert!(Param::RollingModel as u32 == eepa_param_EEPA_PARAM_ROLLING_MODEL);
+    assert!(Param::FrictionLimit as u32 == eepa_param_EEPA_PARAM_FRICTION_LIMIT);
+    assert!(Param::TangentialDamping as u32 == eepa_param_EEPA_PARAM_TANGENTIAL_DAMPING);
+};
+
 fn params_from_c(c: &eepa_params) -> Result<PairParams, Error> {
-    let bad_enum = |name: &str, value: i32, allowed: &str| {
-        Error::InvalidParam(format!("parameter {name} = {value} is invalid: must be one of {allowed}"))
+    let bad_enum = |param: Param, value: i32, allowed: &str| {
+        Error::InvalidParam(
+            param_code(param),
+            format!("parameter {} = {value} is invalid: must be one of {allowed}", param.name()),
+        )
     };
     let tangential = match c.tangential_model as u32 {
         eepa_tangential_model_EEPA_TANGENTIAL_OFF => TangentialModel::Off,
         eepa_tangential_model_EEPA_TANGENTIAL_HISTORY => TangentialModel::History,
         eepa_tangential_model_EEPA_TANGENTIAL_NO_HISTORY => TangentialModel::NoHistory,
-        _ => return Err(bad_enum("tangential_model", c.tangential_model, "0 (off), 1 (history), 2 (no_history)")),
+        _ => return Err(bad_enum(Param::TangentialModel, c.tangential_model, "0 (off), 1 (history), 2 (no_history)")),
     };
     let rolling = match c.rolling_model as u32 {
         eepa_rolling_model_EEPA_ROLLING_OFF => RollingModel::Off,
         eepa_rolling_model_EEPA_ROLLING_CDT => RollingModel::Cdt,
         eepa_rolling_model_EEPA_ROLLING_EDEM => RollingModel::Edem,
         eepa_rolling_model_EEPA_ROLLING_EPSD2 => RollingModel::Epsd2,
-        _ => return Err(bad_enum("rolling_model", c.rolling_model, "0 (off), 1 (cdt), 2 (edem), 3 (epsd2)")),
+        _ => return Err(bad_enum(Param::RollingModel, c.rolling_model, "0 (off), 1 (cdt), 2 (edem), 3 (epsd2)")),
     };
     let friction_limit = match c.friction_limit as u32 {
         eepa_friction_limit_EEPA_FRICTION_COULOMB => FrictionLimit::Coulomb,
         eepa_friction_limit_EEPA_FRICTION_EEPA => FrictionLimit::Eepa,
-        _ => return Err(bad_enum("friction_limit", c.friction_limit, "0 (coulomb), 1 (eepa)")),
+        _ => return Err(bad_enum(Param::FrictionLimit, c.friction_limit, "0 (coulomb), 1 (eepa)")),
     };
     if c.tangential_damping != 0 && c.tangential_damping != 1 {
-        return Err(bad_enum("tangential_damping", c.tangential_damping, "0, 1"));
+        return Err(bad_enum(Param::TangentialDamping, c.tangential_damping, "0, 1"));
     }
     Ok(PairParams {
         normal: NormalParams {
@@ -88,23 +111,21 @@ fn params_from_c(c: &eepa_params) -> Result<PairParams, Error> {
     })
 }
 
-/// Validate and derive: the only way to an eepa_prepared with the magic mark.
+// The validated law lives in eepa_prepared's `law` doubles: they must hold it.
+const LAW_DOUBLES: usize = EEPA_PREPARED_LAW_DOUBLES as usize;
+const _: () = assert!(std::mem::size_of::<Law>() <= std::mem::size_of::<[f64; LAW_DOUBLES]>());
+const _: () = assert!(std::mem::align_of::<Law>() <= std::mem::align_of::<f64>());
+
+/// Validate once and keep the law: the only way to an eepa_prepared with the magic mark.
 pub fn prepared_from_params(c: &eepa_params) -> Result<eepa_prepared, Error> {
-    let law = params_from_c(c)?.validate().map_err(|e| Error::InvalidParam(e.to_string()))?;
-    let (n, chi) = match law.normal.shape {
-        Shape::Linear => (1.0, 1.0),
-        Shape::Power { n } => (n, n),
-        Shape::PowerChi { n, chi } => (n, chi),
-    };
-    Ok(eepa_prepared {
-        params: *c,
-        adhesion_exponent: chi,
-        damping_factor: law.normal.damping_factor,
-        adhesive_update: law.normal.adhesive_update,
-        inverse_exponent: 1.0 / n,
-        history_size: law.history_layout().len() as u32,
-        magic: MAGIC,
-    })
+    let law = params_from_c(c)?
+        .validate()
+        .map_err(|e| Error::InvalidParam(param_code(e.parameter), e.to_string()))?;
+    let mut out = eepa_prepared { history_size: law.layout().len() as u32, magic: MAGIC, law: [0.0; LAW_DOUBLES] };
+    // SAFETY: `law` is an array of doubles, aligned for f64 and large enough for a Law (both
+    // asserted above); ptr::write stores the Law without reading what was there.
+    unsafe { std::ptr::write(out.law.as_mut_ptr().cast::<Law>(), law) };
+    Ok(out)
 }
 
 pub unsafe fn checked_prepared<'a>(ptr: *const eepa_prepared) -> Result<&'a eepa_prepared, Error> {
@@ -116,74 +137,16 @@ pub unsafe fn checked_prepared<'a>(ptr: *const eepa_prepared) -> Result<&'a eepa
     Ok(prepared)
 }
 
-/// The normal law of a prepared struct, without validating again (it was validated when the
-/// magic mark was written): field copies and two compares, cheap enough for every contact.
+/// The validated law a prepared struct keeps: no validation or derivation again, cheap
+/// enough for every contact.
 #[inline(always)]
-pub fn normal_law_from_prepared(p: &eepa_prepared) -> NormalLaw {
-    let c = &p.params;
-    let n = c.overlap_exponent;
-    let chi = p.adhesion_exponent;
-    let shape = if n == 1.0 && chi == 1.0 {
-        Shape::Linear
-    } else if chi == n {
-        Shape::Power { n }
-    } else {
-        Shape::PowerChi { n, chi }
-    };
-    NormalLaw {
-        k1: c.loading_stiffness,
-        k2: c.unloading_stiffness,
-        kadh: c.adhesion_stiffness,
-        f0: c.pull_off_force,
-        shape,
-        damping_factor: p.damping_factor,
-        adhesive_update: p.adhesive_update,
-    }
-}
-
-/// The whole law of a prepared struct. The sub-model codes were checked by eepa_prepare; the
-/// fallbacks below are never taken for a struct it filled.
-#[inline]
-pub fn law_from_prepared(p: &eepa_prepared) -> Law {
-    let c = &p.params;
-    let tangential = match c.tangential_model as u32 {
-        eepa_tangential_model_EEPA_TANGENTIAL_HISTORY => TangentialModel::History,
-        eepa_tangential_model_EEPA_TANGENTIAL_NO_HISTORY => TangentialModel::NoHistory,
-        _ => TangentialModel::Off,
-    };
-    let rolling = match c.rolling_model as u32 {
-        eepa_rolling_model_EEPA_ROLLING_CDT => RollingModel::Cdt,
-        eepa_rolling_model_EEPA_ROLLING_EDEM => RollingModel::Edem,
-        eepa_rolling_model_EEPA_ROLLING_EPSD2 => RollingModel::Epsd2,
-        _ => RollingModel::Off,
-    };
-    let friction_limit = if c.friction_limit as u32 == eepa_friction_limit_EEPA_FRICTION_EEPA {
-        FrictionLimit::Eepa
-    } else {
-        FrictionLimit::Coulomb
-    };
-    let normal = normal_law_from_prepared(p);
-    Law {
-        params: PairParams {
-            normal: NormalParams {
-                loading_stiffness: c.loading_stiffness,
-                unloading_stiffness: c.unloading_stiffness,
-                adhesion_stiffness: c.adhesion_stiffness,
-                overlap_exponent: c.overlap_exponent,
-                adhesion_exponent: Some(p.adhesion_exponent),
-                pull_off_force: c.pull_off_force,
-                restitution: c.restitution,
-            },
-            tangential_stiffness_ratio: c.tangential_stiffness_ratio,
-            friction: c.friction,
-            rolling_friction: c.rolling_friction,
-            tangential,
-            rolling,
-            friction_limit,
-            tangential_damping: c.tangential_damping != 0,
-        },
-        normal,
-    }
+pub unsafe fn law_of<'a>(ptr: *const eepa_prepared) -> Result<(&'a Law, u32), Error> {
+    // SAFETY: as checked_prepared.
+    let prepared = unsafe { checked_prepared(ptr) }?;
+    // SAFETY: only prepared_from_params writes the magic mark, and it writes a Law into `law`
+    // with it; a copy of the struct copies those bytes, and the header forbids writing them.
+    let law = unsafe { &*prepared.law.as_ptr().cast::<Law>() };
+    Ok((law, prepared.history_size))
 }
 
 pub fn branch_code(b: Branch) -> i32 {
@@ -255,18 +218,3 @@ pub fn check_rolling_input(i: &eepa_rolling_input) -> Result<(), Error> {
     check_vec("input.omega_j", i.omega_j)?;
     check_finite("input.dt", i.dt)
 }
-
-/// Static C strings of the history names (eepa_history_name hands out pointers to them).
-pub fn history_name_ptr(label: &str) -> *const c_char {
-    const NAMES: [&CStr; 7] = [
-        c"max_overlap [m]",
-        c"shear_x [m]",
-        c"shear_y [m]",
-        c"shear_z [m]",
-        c"rolling_torque_x [N m]",
-        c"rolling_torque_y [N m]",
-        c"rolling_torque_z [N m]",
-    ];
-    NAMES.iter().find(|c| c.to_bytes() == label.as_bytes()).copied().unwrap_or(c"unknown").as_ptr()
-}
-

@@ -1,7 +1,7 @@
 //! The boundary: no panic, null pointer or bad value crosses it. Errors become status codes,
 //! and their one-line message is kept per thread for `eepa_last_error`.
 
-use std::cell::RefCell;
+use std::cell::{Cell, RefCell};
 use std::ffi::{c_char, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
@@ -11,7 +11,8 @@ use crate::ffi::*;
 #[derive(Debug)]
 pub enum Error {
     NullPointer(&'static str),
-    InvalidParam(String),
+    /// A parameter broke a rule: its eepa_param code and the message.
+    InvalidParam(eepa_param, String),
     InvalidInput(String),
     NotPrepared,
     OutOfRange(String),
@@ -21,7 +22,7 @@ impl Error {
     fn status(&self) -> eepa_status {
         match self {
             Error::NullPointer(_) => eepa_status_EEPA_ERR_NULL_POINTER,
-            Error::InvalidParam(_) => eepa_status_EEPA_ERR_INVALID_PARAM,
+            Error::InvalidParam(..) => eepa_status_EEPA_ERR_INVALID_PARAM,
             Error::InvalidInput(_) => eepa_status_EEPA_ERR_INVALID_INPUT,
             Error::NotPrepared => eepa_status_EEPA_ERR_NOT_PREPARED,
             Error::OutOfRange(_) => eepa_status_EEPA_ERR_OUT_OF_RANGE,
@@ -31,17 +32,31 @@ impl Error {
     fn message(&self) -> String {
         match self {
             Error::NullPointer(name) => format!("argument `{name}` is a null pointer"),
-            Error::InvalidParam(m) | Error::InvalidInput(m) | Error::OutOfRange(m) => m.clone(),
+            Error::InvalidParam(_, m) | Error::InvalidInput(m) | Error::OutOfRange(m) => m.clone(),
             Error::NotPrepared => "the eepa_prepared struct was not filled by eepa_prepare".to_string(),
+        }
+    }
+
+    fn param(&self) -> eepa_param {
+        match self {
+            Error::InvalidParam(param, _) => *param,
+            _ => eepa_param_EEPA_PARAM_NONE,
         }
     }
 }
 
 thread_local! {
     static LAST_ERROR: RefCell<CString> = RefCell::new(CString::default());
+    static LAST_PARAM: Cell<eepa_param> = const { Cell::new(eepa_param_EEPA_PARAM_NONE) };
 }
 
-fn set_last_error(message: String) {
+/// This thread's last failed call's eepa_param (EEPA_PARAM_NONE if none, or not a parameter).
+pub fn last_error_param() -> eepa_param {
+    LAST_PARAM.with(Cell::get)
+}
+
+fn set_last_error(message: String, param: eepa_param) {
+    LAST_PARAM.with(|cell| cell.set(param));
     // A message with an interior NUL would be cut; replace NULs so it never fails.
     let message = CString::new(message.replace('\0', " ")).unwrap_or_default();
     LAST_ERROR.with(|cell| *cell.borrow_mut() = message);
@@ -58,7 +73,7 @@ pub fn call(body: impl FnOnce() -> Result<(), Error>) -> i32 {
     match catch_unwind(AssertUnwindSafe(body)) {
         Ok(Ok(())) => eepa_status_EEPA_OK as i32,
         Ok(Err(error)) => {
-            set_last_error(error.message());
+            set_last_error(error.message(), error.param());
             error.status() as i32
         }
         Err(payload) => {
@@ -67,7 +82,7 @@ pub fn call(body: impl FnOnce() -> Result<(), Error>) -> i32 {
                 .map(|s| s.to_string())
                 .or_else(|| payload.downcast_ref::<String>().cloned())
                 .unwrap_or_else(|| "unknown panic".to_string());
-            set_last_error(format!("internal error in eepa (please report): {what}"));
+            set_last_error(format!("internal error in eepa (please report): {what}"), eepa_param_EEPA_PARAM_NONE);
             eepa_status_EEPA_ERR_INTERNAL as i32
         }
     }
@@ -120,6 +135,18 @@ mod tests {
         assert_eq!(status, eepa_status_EEPA_ERR_INTERNAL as i32);
         let message = unsafe { CStr::from_ptr(last_error_ptr()) }.to_str().unwrap().to_string();
         assert!(message.contains("boom in the kernel"), "{message}");
+        assert_eq!(last_error_param(), eepa_param_EEPA_PARAM_NONE);
+    }
+
+    #[test]
+    fn a_parameter_error_keeps_its_code_until_the_next_failure() {
+        let status = call(|| Err(Error::InvalidParam(eepa_param_EEPA_PARAM_RESTITUTION, "e".into())));
+        assert_eq!(status, eepa_status_EEPA_ERR_INVALID_PARAM as i32);
+        assert_eq!(last_error_param(), eepa_param_EEPA_PARAM_RESTITUTION);
+        assert_eq!(call(|| Ok(())), 0);
+        assert_eq!(last_error_param(), eepa_param_EEPA_PARAM_RESTITUTION);
+        call(|| Err(Error::NotPrepared));
+        assert_eq!(last_error_param(), eepa_param_EEPA_PARAM_NONE);
     }
 
     #[test]

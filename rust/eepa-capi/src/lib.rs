@@ -24,11 +24,10 @@ mod guard;
 
 use std::ffi::{c_char, CStr};
 
-use eepa_law::params::HISTORY_NAMES;
-use eepa_law::rolling::{self, RollingTorque};
-use eepa_law::{pair_contact, pair_kinematics, timestep, with_shape, Bodies, RollingModel};
+use eepa_law::rolling::{self, RollingInput};
+use eepa_law::{pair_kinematics, timestep, with_shape, Bodies, EepaNormal, NormalModel, RollingModel};
 
-use crate::convert::{branch_code, check_finite, law_from_prepared, prepared_from_params, vec_finite};
+use crate::convert::{branch_code, check_finite, law_of, prepared_from_params, vec_finite};
 use crate::ffi::*;
 use crate::guard::{call, Error};
 
@@ -64,6 +63,11 @@ pub extern "C" fn eepa_last_error() -> *const c_char {
 }
 
 #[no_mangle]
+pub extern "C" fn eepa_last_error_param() -> i32 {
+    guard::last_error_param() as i32
+}
+
+#[no_mangle]
 pub unsafe extern "C" fn eepa_default_params(out: *mut eepa_params) -> i32 {
     call(|| {
         let out = guard::out_ptr(out, "out")?;
@@ -92,20 +96,36 @@ pub unsafe extern "C" fn eepa_history_size(prepared: *const eepa_prepared, count
     })
 }
 
+/// History value `index` of a prepared law, or an out-of-range error naming the size.
+unsafe fn history_value(prepared: *const eepa_prepared, index: u32) -> Result<eepa_law::HistoryValue, Error> {
+    // SAFETY: the header's contract for `prepared`; law_of checks null and the magic mark.
+    let (law, _) = unsafe { law_of(prepared) }?;
+    let layout = law.layout();
+    layout.get(index as usize).ok_or_else(|| {
+        Error::OutOfRange(format!(
+            "history index {index} is past the end: this configuration keeps {} doubles",
+            layout.len()
+        ))
+    })
+}
+
 #[no_mangle]
 pub unsafe extern "C" fn eepa_history_name(prepared: *const eepa_prepared, index: u32, name: *mut *const c_char) -> i32 {
     call(|| {
-        let prepared = convert::checked_prepared(prepared)?;
+        let value = history_value(prepared, index)?;
         let name = guard::out_ptr(name, "name")?;
-        let law = law_from_prepared(prepared);
-        let layout = law.history_layout();
-        let Some(label) = layout.get(index as usize) else {
-            return Err(Error::OutOfRange(format!(
-                "history index {index} is past the end: this configuration keeps {} doubles",
-                layout.len()
-            )));
-        };
-        *name = convert::history_name_ptr(label);
+        // The labels are static C strings: the pointer stays valid.
+        *name = value.label.as_ptr();
+        Ok(())
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn eepa_history_flips(prepared: *const eepa_prepared, index: u32, flips: *mut i32) -> i32 {
+    call(|| {
+        let value = history_value(prepared, index)?;
+        let flips = guard::out_ptr(flips, "flips")?;
+        *flips = value.flips_on_swap as i32;
         Ok(())
     })
 }
@@ -121,7 +141,7 @@ pub unsafe extern "C" fn eepa_normal_force(
     // plugin. Checks are one combined test on the way in and one on the way out; only when
     // one fails are the inputs examined one by one to name the culprit.
     call(|| {
-        let prepared = convert::checked_prepared(prepared)?;
+        let (law, _) = law_of(prepared)?;
         let input = guard::in_ptr(input, "input")?;
         let history = guard::out_ptr(history, "history")?;
         let out = guard::out_ptr(out, "out")?;
@@ -141,40 +161,31 @@ pub unsafe extern "C" fn eepa_normal_force(
             }
             convert::check_max_overlap(max_overlap_in)?;
         }
-        let law = convert::normal_law_from_prepared(prepared);
         let mut max_overlap = max_overlap_in;
-        let f = with_shape!(law.shape, e => eepa_law::normal_force(
-            e, &law, input.overlap, input.normal_velocity, input.effective_mass, &mut max_overlap));
-        let kt = prepared.params.tangential_stiffness_ratio * f.stiffness;
-        let gammat = if prepared.params.tangential_damping != 0 {
-            eepa_law::normal::damping_coefficient(&law, input.effective_mass, kt)
-        } else {
-            0.0
-        };
-        if !(f.force + f.damping + gammat + max_overlap).is_finite() {
+        // The same evaluation as eepa-dem's: the law as a normal model, with the pair's
+        // constants of this effective mass (R* is not the normal law's business).
+        let evaluation = with_shape!(law.normal.shape, e => {
+            let model = EepaNormal { law, exponents: e };
+            let constants = model.pair_constants(input.effective_mass, 0.0);
+            model.evaluate(input.overlap, input.normal_velocity, &constants, &mut max_overlap)
+        });
+        let (f, c) = (&evaluation.normal, &evaluation.contact);
+        if !(f.force + f.damping + c.tangential_damping + max_overlap).is_finite() {
             return Err(Error::InvalidInput(format!(
                 "the normal force at overlap {:e} m overflows with these parameters",
                 input.overlap
             )));
         }
-        // The kernel leaves kadh δ^χ at 0 on the virgin branch, where the force does not need
-        // it; the EEPA friction limit does.
-        let adhesion = if f.branch == eepa_law::Branch::Virgin
-            && prepared.params.friction_limit as u32 == eepa_friction_limit_EEPA_FRICTION_EEPA
-        {
-            with_shape!(law.shape, e => eepa_law::normal::adhesion_limit(e, &law, input.overlap))
-        } else {
-            f.adhesion
-        };
         *history = max_overlap;
         *out = eepa_normal_output {
             force: f.force,
+            friction_normal_force: c.friction_normal_force,
             elastic_force: f.elastic_force,
-            adhesion_force: adhesion,
+            adhesion_force: evaluation.adhesion,
             normal_stiffness: f.stiffness,
-            tangential_stiffness: kt,
+            tangential_stiffness: c.tangential_stiffness,
             normal_damping: f.damping,
-            tangential_damping: gammat,
+            tangential_damping: c.tangential_damping,
             branch: branch_code(f.branch),
         };
         Ok(())
@@ -189,17 +200,16 @@ pub unsafe extern "C" fn eepa_contact(
     out: *mut eepa_contact_output,
 ) -> i32 {
     call(|| {
-        let prepared = convert::checked_prepared(prepared)?;
+        let (law, n_history) = law_of(prepared)?;
         let input = guard::in_ptr(input, "input")?;
         let out = guard::out_ptr(out, "out")?;
-        let n_history = prepared.history_size as usize;
+        let n_history = n_history as usize;
         let history = guard::slice_ptr(history, n_history, "history")?;
         convert::check_contact_input(input)?;
-        for (k, value) in history.iter().enumerate() {
-            check_finite(HISTORY_NAMES.get(k).copied().unwrap_or("history"), *value)?;
+        for (value, declared) in history.iter().zip(law.layout().iter()) {
+            check_finite(declared.name(), *value)?;
         }
         convert::check_max_overlap(history[0])?;
-        let law = law_from_prepared(prepared);
         let bodies = Bodies {
             delta: input.delta,
             radius_i: input.radius_i,
@@ -221,9 +231,8 @@ pub unsafe extern "C" fn eepa_contact(
         };
         let mut scratch = [0.0; EEPA_MAX_HISTORY as usize];
         scratch[..n_history].copy_from_slice(history);
-        let f = pair_contact(
-            &law, &kin, &bodies, input.mass_i, input.mass_j, input.dt,
-            &mut scratch[..n_history], input.update_history != 0);
+        let f = law.pair_contact(
+            &kin, &bodies, input.mass_i, input.mass_j, input.dt, &mut scratch[..n_history], input.update_history != 0);
         let result = eepa_contact_output {
             force_i: f.force_i,
             torque_i: f.torque_i,
@@ -255,50 +264,36 @@ pub unsafe extern "C" fn eepa_rolling_torque(
     out: *mut eepa_rolling_output,
 ) -> i32 {
     call(|| {
-        let prepared = convert::checked_prepared(prepared)?;
+        let (law, _) = law_of(prepared)?;
         let input = guard::in_ptr(input, "input")?;
         let out = guard::out_ptr(out, "out")?;
         convert::check_rolling_input(input)?;
-        let law = law_from_prepared(prepared);
         let p = &law.params;
         let wall = !(input.radius_j > 0.0);
-        let radius_j = if wall { None } else { Some(input.radius_j) };
-        let reff = rolling::effective_radius(input.radius_i, radius_j);
-        let spin = if wall {
-            input.omega_i
-        } else {
-            eepa_law::vector::sub(input.omega_i, input.omega_j)
+        let body_j = (!wall).then_some((input.radius_j, input.omega_j));
+        let rolling_input = RollingInput {
+            en: input.normal,
+            spin: if wall { input.omega_i } else { eepa_law::vector::sub(input.omega_i, input.omega_j) },
+            overlap: input.overlap,
+            normal_force: input.normal_force,
+            normal_stiffness: input.normal_stiffness,
+            tangential_stiffness: input.tangential_stiffness,
+            effective_radius: rolling::effective_radius(input.radius_i, body_j.map(|(radius, _)| radius)),
+            radius_i: input.radius_i,
+            omega_i: input.omega_i,
+            body_j,
+            dt: input.dt,
         };
-        let torque = match p.rolling {
-            RollingModel::Off => RollingTorque::default(),
-            RollingModel::Cdt => {
-                rolling::cdt(input.normal, spin, input.normal_stiffness, input.overlap, reff, p.rolling_friction)
-            }
-            RollingModel::Edem => rolling::edem(
-                input.normal_force,
-                p.rolling_friction,
-                input.radius_i,
-                input.omega_i,
-                radius_j.map(|r| (r, input.omega_j)),
-            ),
-            RollingModel::Epsd2 => {
-                let spring = guard::slice_ptr(history, 3, "history")?;
-                let mut state = [spring[0], spring[1], spring[2]];
-                check_finite("history (rolling spring)", state[0] + state[1] + state[2])?;
-                let t = rolling::epsd2(
-                    &mut state,
-                    input.normal,
-                    spin,
-                    input.tangential_stiffness,
-                    reff,
-                    input.normal_force,
-                    p.rolling_friction,
-                    input.dt,
-                    input.update_history != 0,
-                );
-                spring.copy_from_slice(&state);
-                t
-            }
+        let update = input.update_history != 0;
+        let torque = if p.rolling == RollingModel::Epsd2 {
+            let spring = guard::slice_ptr(history, 3, "history")?;
+            let mut state = [spring[0], spring[1], spring[2]];
+            check_finite("history (rolling spring)", state[0] + state[1] + state[2])?;
+            let t = p.rolling.torque(&rolling_input, p.rolling_friction, &mut state, update);
+            spring.copy_from_slice(&state);
+            t
+        } else {
+            p.rolling.torque(&rolling_input, p.rolling_friction, &mut [], update)
         };
         *out = eepa_rolling_output { torque_i: torque.torque_i, torque_j: torque.torque_j };
         Ok(())
@@ -314,7 +309,7 @@ pub unsafe extern "C" fn eepa_stable_timestep(
     out: *mut eepa_timestep_estimate,
 ) -> i32 {
     call(|| {
-        let prepared = convert::checked_prepared(prepared)?;
+        let (law, _) = law_of(prepared)?;
         let out = guard::out_ptr(out, "out")?;
         for (name, value) in [("mass_i", mass_i), ("mass_j", mass_j), ("overlap", overlap)] {
             check_finite(name, value)?;
@@ -322,7 +317,6 @@ pub unsafe extern "C" fn eepa_stable_timestep(
                 return Err(Error::InvalidInput(format!("{name} = {value:e} must be > 0")));
             }
         }
-        let law = law_from_prepared(prepared);
         let est = timestep::spring_timestep(&law.normal, mass_i, mass_j, overlap);
         *out = eepa_timestep_estimate { spring: est.spring, spring_damped: est.spring_damped };
         Ok(())
@@ -367,6 +361,8 @@ fn signatures_match_the_header() {
     same(ffi::eepa_prepare as unsafe extern "C" fn(_, _) -> _, eepa_prepare as unsafe extern "C" fn(_, _) -> _);
     same(ffi::eepa_history_size as unsafe extern "C" fn(_, _) -> _, eepa_history_size as unsafe extern "C" fn(_, _) -> _);
     same(ffi::eepa_history_name as unsafe extern "C" fn(_, _, _) -> _, eepa_history_name as unsafe extern "C" fn(_, _, _) -> _);
+    same(ffi::eepa_history_flips as unsafe extern "C" fn(_, _, _) -> _, eepa_history_flips as unsafe extern "C" fn(_, _, _) -> _);
+    same(ffi::eepa_last_error_param as unsafe extern "C" fn() -> i32, eepa_last_error_param as unsafe extern "C" fn() -> i32);
     same(
         ffi::eepa_normal_force as unsafe extern "C" fn(_, _, _, _) -> _,
         eepa_normal_force as unsafe extern "C" fn(_, _, _, _) -> _,

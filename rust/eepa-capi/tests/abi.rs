@@ -7,7 +7,10 @@ use eepa_capi::ffi::{
     eepa_contact_input, eepa_contact_output, eepa_normal_input, eepa_normal_output, eepa_params, eepa_prepared,
     eepa_status_EEPA_ERR_INVALID_INPUT, eepa_status_EEPA_ERR_INVALID_PARAM, EEPA_ABI_VERSION, EEPA_MAX_HISTORY,
 };
-use eepa_capi::{eepa_abi_version, eepa_contact, eepa_default_params, eepa_last_error, eepa_normal_force, eepa_prepare};
+use eepa_capi::{
+    eepa_abi_version, eepa_contact, eepa_default_params, eepa_last_error, eepa_last_error_param, eepa_normal_force,
+    eepa_prepare,
+};
 use proptest::prelude::*;
 
 fn last_error() -> String {
@@ -51,8 +54,32 @@ fn each_invalid_parameter_is_refused_with_its_name() {
         let (status, message) = prepare(&params).unwrap_err();
         assert_eq!(status, eepa_status_EEPA_ERR_INVALID_PARAM as i32, "{name}");
         assert!(message.contains(name), "{name}: {message}");
+        // The code names the same field, so that a host needs no message to name its input.
+        let code = eepa_last_error_param();
+        let named = PARAMS.iter().find(|p| **p as i32 == code).map(|p| p.name());
+        assert_eq!(named, Some(name), "code {code}");
     }
 }
+
+const PARAMS: [eepa_law::Param; 14] = {
+    use eepa_law::Param::*;
+    [
+        LoadingStiffness,
+        UnloadingStiffness,
+        AdhesionStiffness,
+        OverlapExponent,
+        AdhesionExponent,
+        PullOffForce,
+        Restitution,
+        TangentialStiffnessRatio,
+        Friction,
+        RollingFriction,
+        TangentialModel,
+        RollingModel,
+        FrictionLimit,
+        TangentialDamping,
+    ]
+};
 
 #[test]
 fn non_finite_history_is_refused_and_left_alone() {
@@ -141,4 +168,49 @@ fn adhesion_force_is_reported_on_the_virgin_branch_for_the_eepa_friction_limit()
     assert_eq!(unsafe { eepa_normal_force(&prepared, &input, history.as_mut_ptr(), &mut out) }, 0);
     assert_eq!(out.branch, 1);
     assert!((out.adhesion_force - 600.0 * 1e-5).abs() < 1e-18, "{}", out.adhesion_force);
+}
+
+#[test]
+fn eepa_friction_limit_is_the_normal_force_the_sub_models_read() {
+    // Virgin branch at δ = 1e-5 m: Fn = k1 δ, the friction normal force Fn + kadh δ − f0.
+    let params = eepa_params { friction_limit: 1, pull_off_force: -1e-4, ..defaults() };
+    let prepared = prepare(&params).unwrap();
+    let input = eepa_normal_input { overlap: 1e-5, normal_velocity: 0.0, effective_mass: 1e-6 };
+    let mut history = [0.0; 4];
+    let mut out = eepa_normal_output::default();
+    assert_eq!(unsafe { eepa_normal_force(&prepared, &input, history.as_mut_ptr(), &mut out) }, 0);
+    assert_eq!(out.friction_normal_force, out.force + 600.0 * 1e-5 - -1e-4);
+}
+
+#[test]
+fn contact_rolling_reads_the_eepa_friction_normal_force_as_both_engines_do() {
+    // EDEM rolling on i: −μr |sidata.Fn| Ri ω̂i, with sidata.Fn = Fn + kadh δ − f0 under the
+    // EEPA limit (what LIGGGHTS' rolling models read from the shim, and eepa-dem's assembly).
+    let base = eepa_params { rolling_model: 2, tangential_model: 0, ..defaults() };
+    let input = eepa_contact_input {
+        delta: [0.0, 0.0, 1e-3 - 1e-5],
+        radius_i: 5e-4,
+        radius_j: 5e-4,
+        mass_i: 2.3e-6,
+        mass_j: 2.3e-6,
+        velocity_i: [0.0; 3],
+        velocity_j: [0.0; 3],
+        omega_i: [2.0, 0.0, 0.0],
+        omega_j: [0.0; 3],
+        dt: 1e-6,
+        update_history: 1,
+    };
+    let torque = |limit: i32| {
+        let prepared = prepare(&eepa_params { friction_limit: limit, ..base }).unwrap();
+        let mut history = [0.0; EEPA_MAX_HISTORY as usize];
+        let mut out = eepa_contact_output::default();
+        assert_eq!(unsafe { eepa_contact(&prepared, &input, history.as_mut_ptr(), &mut out) }, 0, "{}", last_error());
+        (out.torque_i[0], out.normal_force)
+    };
+    let (coulomb, fn_coulomb) = torque(0);
+    let (eepa, fn_eepa) = torque(1);
+    assert_eq!(fn_coulomb, fn_eepa);
+    let overlap = 1e-5;
+    assert!((coulomb + 0.85 * fn_coulomb * 5e-4).abs() < 1e-18, "{coulomb}");
+    assert!((eepa + 0.85 * (fn_eepa + 600.0 * overlap) * 5e-4).abs() < 1e-15 * 0.85 * 5e-4, "{eepa}");
 }

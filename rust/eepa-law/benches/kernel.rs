@@ -5,7 +5,7 @@
 //! adhesive), so branch prediction sees a realistic mix. Run: `cargo bench -p eepa-law`.
 
 use criterion::{black_box, criterion_group, criterion_main, BatchSize, Criterion, Throughput};
-use eepa_law::{normal_force, pair_contact_with, pair_kinematics, with_contact_models, with_shape, Bodies, NormalParams, PairParams};
+use eepa_law::{contact, normal_force, pair_kinematics, with_shape, Bodies, EepaNormal, NormalModel, NormalParams, PairParams};
 
 const BATCH: usize = 1024;
 
@@ -85,11 +85,14 @@ fn full_contact(c: &mut Criterion) {
             b.iter_batched_ref(
                 || contacts.clone(),
                 |contacts| {
-                    with_contact_models!(law, e, T, R => {
+                    let sub = law.sub_models();
+                    with_shape!(law.normal.shape, e => {
+                        let model = EepaNormal { law: &law, exponents: e };
+                        let constants = model.pair_constants(0.5 * mass, 0.5 * radius);
                         let mut sum = 0.0;
                         for (bodies, history) in contacts.iter_mut() {
                             if let Some(kin) = pair_kinematics(bodies) {
-                                let f = pair_contact_with::<_, T, R>(e, &law, &kin, bodies, mass, mass, 1e-6, history, true);
+                                let f = contact::pair(&model, &sub, &kin, bodies, &constants, 1e-6, history, true);
                                 sum += f.force_i[2] + f.torque_i[0];
                             }
                         }

@@ -1,10 +1,11 @@
-//! One whole contact: kinematics (as LIGGGHTS' default surface model computes them), then the
-//! normal law, the tangential force and the rolling torque, assembled into forces and torques
-//! on both bodies in LIGGGHTS' order of summation.
+//! The one assembly of a contact: kinematics (as LIGGGHTS' default surface model and `fix
+//! wall/gran` compute them), then any normal model ([`NormalModel`]), the tangential force
+//! and the rolling torque of the [`SubModels`], summed into forces and torques on both
+//! bodies in LIGGGHTS' order. [`pair`] and [`wall`] are what the C ABI and eepa-dem run.
 
-use crate::normal::{adhesion_limit, damping_coefficient, normal_force, Branch, Exponents, NormalForce};
-use crate::params::{FrictionLimit, Law, RollingModel, TangentialModel};
-use crate::rolling::{self, RollingTorque};
+use crate::model::{NormalContact, NormalModel, PairConstants};
+use crate::params::{RollingModel, TangentialModel};
+use crate::rolling::{RollingInput, RollingTorque};
 use crate::tangential::{self, Tangential};
 use crate::vector::{cross, Vec3};
 
@@ -64,22 +65,25 @@ pub fn pair_kinematics(b: &Bodies) -> Option<Kinematics> {
     Some(finish_kinematics(b, en, overlap, wr, lever_i, lever_j))
 }
 
-/// Kinematics of a sphere against a wall. `delta` is the vector from the wall's contact
-/// point to the sphere's centre (length r < Ri), `velocity_j` the wall's velocity there.
+/// Kinematics of a sphere touching a wall, as `fix wall/gran` sets them up: `delta` is the
+/// vector from the wall's contact point to the centre, `wall_overlap` the overlap the wall
+/// geometry found (R − distance, > 0), `wall_velocity` the wall's velocity at the contact.
+/// LIGGGHTS takes r = R − overlap (not |delta|) for the normal en = delta / r, recomputes the
+/// overlap as R − r, and uses the lever R − overlap/2 of the geometric overlap.
 #[inline(always)]
-pub fn wall_kinematics(b: &Bodies) -> Option<Kinematics> {
-    let [dx, dy, dz] = b.delta;
-    let rsq = dx * dx + dy * dy + dz * dz;
-    if !(rsq < b.radius_i * b.radius_i) || rsq == 0.0 {
-        return None;
-    }
-    let r = rsq.sqrt();
+pub fn wall_kinematics(delta: Vec3, wall_overlap: f64, radius: f64, velocity: Vec3, wall_velocity: Vec3, omega: Vec3) -> Kinematics {
+    let r = radius - wall_overlap;
     let rinv = 1.0 / r;
-    let en = [dx * rinv, dy * rinv, dz * rinv];
-    let overlap = b.radius_i - r;
-    let lever_i = b.radius_i - 0.5 * overlap;
-    let wr = [lever_i * b.omega_i[0] * rinv, lever_i * b.omega_i[1] * rinv, lever_i * b.omega_i[2] * rinv];
-    Some(finish_kinematics(b, en, overlap, wr, lever_i, 0.0))
+    let en = [delta[0] * rinv, delta[1] * rinv, delta[2] * rinv];
+    let vr = [velocity[0] - wall_velocity[0], velocity[1] - wall_velocity[1], velocity[2] - wall_velocity[2]];
+    let vn = vr[0] * en[0] + vr[1] * en[1] + vr[2] * en[2];
+    let vt = [vr[0] - vn * en[0], vr[1] - vn * en[1], vr[2] - vn * en[2]];
+    let overlap = radius - r;
+    let lever = radius - 0.5 * wall_overlap;
+    let wr = [lever * omega[0] * rinv, lever * omega[1] * rinv, lever * omega[2] * rinv];
+    let [dx, dy, dz] = delta;
+    let vtr = [vt[0] - (dz * wr[1] - dy * wr[2]), vt[1] - (dx * wr[2] - dz * wr[0]), vt[2] - (dy * wr[0] - dx * wr[1])];
+    Kinematics { en, overlap, normal_velocity: vn, tangential_velocity: vtr, lever_i: lever, lever_j: 0.0, contact_spin: wr }
 }
 
 #[inline(always)]
@@ -108,16 +112,29 @@ pub struct ContactForces {
     pub force_i: Vec3,
     /// Torque on body i, N m.
     pub torque_i: Vec3,
-    /// Torque on body j, N m.
+    /// Torque on body j, N m (zero at a wall).
     pub torque_j: Vec3,
-    pub normal: NormalForce,
+    pub normal: NormalContact,
+    /// Whether the friction limit was active.
     pub sliding: bool,
+}
+
+impl ContactForces {
+    /// Every number NaN: the contact of coincident centres, which has no normal (LIGGGHTS
+    /// divides by r = 0), reported as the NaN it is so that the engine's check names it.
+    pub const NAN: ContactForces = ContactForces {
+        force_i: [f64::NAN; 3],
+        torque_i: [f64::NAN; 3],
+        torque_j: [f64::NAN; 3],
+        normal: NormalContact::NAN,
+        sliding: false,
+    };
 }
 
 /// Assemble LIGGGHTS-style: F_i = Fn en + Ft; τ_i = −lever_i (en × Ft) + rolling_i;
 /// τ_j = −lever_j (en × Ft) + rolling_j.
 #[inline(always)]
-pub fn assemble(kin: &Kinematics, normal: NormalForce, tangential: Tangential, rolling: RollingTorque) -> ContactForces {
+fn assemble(kin: &Kinematics, normal: &NormalContact, tangential: Tangential, rolling: RollingTorque) -> ContactForces {
     let en = kin.en;
     let ft = tangential.force;
     let tor = cross(en, ft);
@@ -132,10 +149,161 @@ pub fn assemble(kin: &Kinematics, normal: NormalForce, tangential: Tangential, r
         -kin.lever_j * tor[1] + rolling.torque_j[1],
         -kin.lever_j * tor[2] + rolling.torque_j[2],
     ];
-    ContactForces { force_i, torque_i, torque_j, normal, sliding: tangential.sliding }
+    ContactForces { force_i, torque_i, torque_j, normal: *normal, sliding: tangential.sliding }
 }
 
-/// A tangential sub-model as a type, so that [`pair_contact_with`] is compiled once per
+/// The tangential and rolling models on top of a normal model, as configured for one type
+/// pair. Engines that fix the models for a whole run hand in a `SubModels` whose model
+/// fields are constants, so that the matches below fold to one arm at compile time.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SubModels {
+    pub tangential: TangentialModel,
+    pub rolling: RollingModel,
+    /// μ, the sliding friction coefficient (`coefficientFriction`).
+    pub friction: f64,
+    /// μr, the rolling friction coefficient (`coefficientRollingFriction`).
+    pub rolling_friction: f64,
+}
+
+impl SubModels {
+    /// Doubles of history the sub-models keep after the normal model's.
+    pub fn history_len(&self) -> usize {
+        self.tangential.history().len() + self.rolling.history().len()
+    }
+}
+
+/// The tangential force, bounded by μ |sidata.Fn|. `history` is the sub-models' share.
+#[inline(always)]
+fn tangential_force(sub: &SubModels, normal: &NormalContact, kin: &Kinematics, dt: f64, history: &mut [f64], update: bool) -> Tangential {
+    let friction_limit = sub.friction * normal.friction_normal_force.abs();
+    match sub.tangential {
+        TangentialModel::Off => Tangential { force: [0.0; 3], sliding: false },
+        TangentialModel::History => {
+            let shear: &mut Vec3 = (&mut history[0..3]).try_into().expect("history holds the shear");
+            let (kt, gammat) = (normal.tangential_stiffness, normal.tangential_damping);
+            tangential::history_spring(shear, kin.en, kin.tangential_velocity, dt, kt, gammat, friction_limit, update)
+        }
+        TangentialModel::NoHistory => tangential::viscous(kin.tangential_velocity, normal.tangential_damping, friction_limit),
+    }
+}
+
+/// The tangential force and rolling torque of a particle pair on top of `normal`, assembled
+/// as LIGGGHTS sums them. `effective_radius` is R* = RiRj/(Ri+Rj) (engines cache it);
+/// `history` is the sub-models' share ([`SubModels::history_len`] doubles).
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub fn finish_pair(
+    sub: &SubModels,
+    normal: &NormalContact,
+    kin: &Kinematics,
+    bodies: &Bodies,
+    effective_radius: f64,
+    dt: f64,
+    history: &mut [f64],
+    update: bool,
+) -> ContactForces {
+    let tangential = tangential_force(sub, normal, kin, dt, history, update);
+    let (b, w) = (bodies, [bodies.omega_i[0] - bodies.omega_j[0], bodies.omega_i[1] - bodies.omega_j[1], bodies.omega_i[2] - bodies.omega_j[2]]);
+    let input = RollingInput {
+        en: kin.en,
+        spin: w,
+        overlap: kin.overlap,
+        normal_force: normal.friction_normal_force,
+        normal_stiffness: normal.stiffness,
+        tangential_stiffness: normal.tangential_stiffness,
+        effective_radius,
+        radius_i: b.radius_i,
+        omega_i: b.omega_i,
+        body_j: Some((b.radius_j, b.omega_j)),
+        dt,
+    };
+    let spring = &mut history[sub.tangential.history().len()..];
+    let rolling = sub.rolling.torque(&input, sub.rolling_friction, spring, update);
+    assemble(kin, normal, tangential, rolling)
+}
+
+/// The tangential force and rolling torque of a sphere (radius `radius`, spin `omega`) at a
+/// wall, on top of `normal` (area ratio 1, as for primitive and mesh walls in LIGGGHTS 3.8).
+/// `torque_j` of the result is zero.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub fn finish_wall(
+    sub: &SubModels,
+    normal: &NormalContact,
+    kin: &Kinematics,
+    radius: f64,
+    omega: Vec3,
+    dt: f64,
+    history: &mut [f64],
+    update: bool,
+) -> ContactForces {
+    let tangential = tangential_force(sub, normal, kin, dt, history, update);
+    // A wall's rolling models resist LIGGGHTS' contact spin wr, with lever arm R.
+    let input = RollingInput {
+        en: kin.en,
+        spin: kin.contact_spin,
+        overlap: kin.overlap,
+        normal_force: normal.friction_normal_force,
+        normal_stiffness: normal.stiffness,
+        tangential_stiffness: normal.tangential_stiffness,
+        effective_radius: radius,
+        radius_i: radius,
+        omega_i: omega,
+        body_j: None,
+        dt,
+    };
+    let spring = &mut history[sub.tangential.history().len()..];
+    let rolling = sub.rolling.torque(&input, sub.rolling_friction, spring, update);
+    let mut forces = assemble(kin, normal, tangential, rolling);
+    forces.torque_j = [0.0; 3];
+    forces
+}
+
+/// One particle-pair contact: the normal model `model`, then the sub-models `sub`.
+/// `constants` are the pair's ([`NormalModel::pair_constants`]), `history` the contact's
+/// whole history (the normal model's doubles first; zeros for a new contact), `update` false
+/// evaluates without advancing the shear and rolling springs (LIGGGHTS' `shearupdate` off).
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub fn pair<N: NormalModel>(
+    model: &N,
+    sub: &SubModels,
+    kin: &Kinematics,
+    bodies: &Bodies,
+    constants: &PairConstants,
+    dt: f64,
+    history: &mut [f64],
+    update: bool,
+) -> ContactForces {
+    let (normal_history, rest) = history.split_at_mut(N::HISTORY.len());
+    let normal = model.normal(kin.overlap, kin.normal_velocity, constants, normal_history);
+    finish_pair(sub, &normal, kin, bodies, constants[2], dt, rest, update)
+}
+
+/// One contact of a sphere (radius `radius`, spin `omega`, mass `mass`) with a wall: the
+/// normal model `model` with m* = `mass` and R* = `radius`, then the sub-models `sub`.
+/// `history` as for [`pair`].
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub fn wall<N: NormalModel>(
+    model: &N,
+    sub: &SubModels,
+    kin: &Kinematics,
+    radius: f64,
+    omega: Vec3,
+    mass: f64,
+    dt: f64,
+    history: &mut [f64],
+    update: bool,
+) -> ContactForces {
+    let constants = model.pair_constants(mass, radius);
+    let (normal_history, rest) = history.split_at_mut(N::HISTORY.len());
+    let normal = model.normal(kin.overlap, kin.normal_velocity, &constants, normal_history);
+    finish_wall(sub, &normal, kin, radius, omega, dt, rest, update)
+}
+
+/// A tangential sub-model as a type: an engine that fixes it for a run builds
+/// [`SubModels`] from `MODEL`, a constant, so that the assembly is compiled once per
 /// sub-model and never tests it per contact.
 pub trait TangentialKind: Copy {
     const MODEL: TangentialModel;
@@ -158,128 +326,33 @@ macro_rules! kinds {
 kinds!(TangentialKind, TangentialModel, TangentialOff => Off, TangentialHistory => History, TangentialNoHistory => NoHistory);
 kinds!(RollingKind, RollingModel, RollingOff => Off, RollingCdt => Cdt, RollingEdem => Edem, RollingEpsd2 => Epsd2);
 
-/// Run `$body` with `$e` bound to the exponents of `$law` and the type names `$t`, `$r` to its
-/// tangential and rolling sub-models: the one dispatch of a run, outside the pair loop.
-///
-/// ```
-/// use eepa_law::*;
-/// let law = PairParams::default().validate().unwrap();
-/// let name = with_contact_models!(law, e, T, R => std::any::type_name::<(T, R)>());
-/// assert!(name.contains("TangentialHistory") && name.contains("RollingEdem"));
-/// ```
-#[macro_export]
-macro_rules! with_contact_models {
-    ($law:expr, $e:ident, $t:ident, $r:ident => $body:expr) => {
-        $crate::with_shape!($law.normal.shape, $e => {
-            $crate::with_contact_models!(@tangential $law, $t, $r => $body)
-        })
-    };
-    (@tangential $law:expr, $t:ident, $r:ident => $body:expr) => {
-        match $law.params.tangential {
-            $crate::TangentialModel::Off => { type $t = $crate::contact::TangentialOff; $crate::with_contact_models!(@rolling $law, $r => $body) }
-            $crate::TangentialModel::History => { type $t = $crate::contact::TangentialHistory; $crate::with_contact_models!(@rolling $law, $r => $body) }
-            $crate::TangentialModel::NoHistory => { type $t = $crate::contact::TangentialNoHistory; $crate::with_contact_models!(@rolling $law, $r => $body) }
-        }
-    };
-    (@rolling $law:expr, $r:ident => $body:expr) => {
-        match $law.params.rolling {
-            $crate::RollingModel::Off => { type $r = $crate::contact::RollingOff; $body }
-            $crate::RollingModel::Cdt => { type $r = $crate::contact::RollingCdt; $body }
-            $crate::RollingModel::Edem => { type $r = $crate::contact::RollingEdem; $body }
-            $crate::RollingModel::Epsd2 => { type $r = $crate::contact::RollingEpsd2; $body }
-        }
-    };
-}
+#[cfg(test)]
+mod tests {
+    use super::*;
 
-/// The particle–particle contact of `law`, dispatching its exponents and sub-models at run
-/// time: for a single call (the C ABI). Loops over many contacts use [`pair_contact_with`]
-/// inside [`with_contact_models!`].
-#[allow(clippy::too_many_arguments)]
-#[inline]
-pub fn pair_contact(
-    law: &Law,
-    kin: &Kinematics,
-    bodies: &Bodies,
-    mass_i: f64,
-    mass_j: f64,
-    dt: f64,
-    history: &mut [f64],
-    update: bool,
-) -> ContactForces {
-    crate::with_contact_models!(law, e, T, R => pair_contact_with::<_, T, R>(e, law, kin, bodies, mass_i, mass_j, dt, history, update))
-}
+    #[test]
+    fn wall_kinematics_of_a_resting_sphere() {
+        let k = wall_kinematics([0.0, 0.0, 4.9e-4], 1e-5, 5e-4, [0.0; 3], [0.0; 3], [0.0; 3]);
+        assert!((k.en[2] - 1.0).abs() < 1e-15);
+        assert!((k.overlap - 1e-5).abs() < 1e-18);
+        assert_eq!(k.lever_i, 5e-4 - 0.5e-5);
+    }
 
-/// The particle–particle contact of `law` between bodies with kinematics `kin`, for the
-/// sub-models `T` and `R` (which must be `law`'s: [`with_contact_models!`] picks them).
-/// `history` holds `law.history_layout().len()` doubles (zeros for a new contact);
-/// `update` false evaluates without advancing the shear and rolling springs.
-#[allow(clippy::too_many_arguments)]
-#[inline(always)]
-pub fn pair_contact_with<E: Exponents, T: TangentialKind, R: RollingKind>(
-    exponents: E,
-    law: &Law,
-    kin: &Kinematics,
-    bodies: &Bodies,
-    mass_i: f64,
-    mass_j: f64,
-    dt: f64,
-    history: &mut [f64],
-    update: bool,
-) -> ContactForces {
-    debug_assert!(T::MODEL == law.params.tangential && R::MODEL == law.params.rolling);
-    let p = &law.params;
-    let effective_mass = mass_i * mass_j / (mass_i + mass_j);
-    let normal = normal_force(exponents, &law.normal, kin.overlap, kin.normal_velocity, effective_mass, &mut history[0]);
-
-    let kt = p.tangential_stiffness_ratio * normal.stiffness;
-    // T::MODEL and R::MODEL are constants: each match folds to one arm at compile time.
-    let tangential = match T::MODEL {
-        TangentialModel::Off => Tangential { force: [0.0; 3], sliding: false },
-        model => {
-            let limit_force = match p.friction_limit {
-                FrictionLimit::Coulomb => normal.force,
-                FrictionLimit::Eepa => {
-                    let adhesion = if normal.branch == Branch::Virgin {
-                        adhesion_limit(exponents, &law.normal, kin.overlap)
-                    } else {
-                        normal.adhesion
-                    };
-                    normal.force + adhesion - law.normal.f0
-                }
-            };
-            let friction_limit = p.friction * limit_force.abs();
-            let gammat = if p.tangential_damping {
-                damping_coefficient(&law.normal, effective_mass, kt)
-            } else {
-                0.0
-            };
-            if model == TangentialModel::History {
-                let shear: &mut Vec3 = (&mut history[1..4]).try_into().expect("history holds the shear");
-                tangential::history_spring(shear, kin.en, kin.tangential_velocity, dt, kt, gammat, friction_limit, update)
-            } else {
-                tangential::viscous(kin.tangential_velocity, gammat, friction_limit)
-            }
-        }
-    };
-
-    let relative_spin =
-        [bodies.omega_i[0] - bodies.omega_j[0], bodies.omega_i[1] - bodies.omega_j[1], bodies.omega_i[2] - bodies.omega_j[2]];
-    let reff = || rolling::effective_radius(bodies.radius_i, Some(bodies.radius_j));
-    let rolling = match R::MODEL {
-        RollingModel::Off => RollingTorque::default(),
-        RollingModel::Cdt => rolling::cdt(kin.en, relative_spin, normal.stiffness, kin.overlap, reff(), p.rolling_friction),
-        RollingModel::Edem => rolling::edem(
-            normal.force,
-            p.rolling_friction,
-            bodies.radius_i,
-            bodies.omega_i,
-            Some((bodies.radius_j, bodies.omega_j)),
-        ),
-        RollingModel::Epsd2 => {
-            let offset = if T::MODEL == TangentialModel::History { 4 } else { 1 };
-            let spring: &mut Vec3 = (&mut history[offset..offset + 3]).try_into().expect("history holds the spring");
-            rolling::epsd2(spring, kin.en, relative_spin, kt, reff(), normal.force, p.rolling_friction, dt, update)
-        }
-    };
-    assemble(kin, normal, tangential, rolling)
+    #[test]
+    fn pair_kinematics_of_spheres_apart_or_coincident_is_none() {
+        let b = Bodies {
+            delta: [1.1e-3, 0.0, 0.0],
+            radius_i: 5e-4,
+            radius_j: 5e-4,
+            velocity_i: [0.0; 3],
+            velocity_j: [0.0; 3],
+            omega_i: [0.0; 3],
+            omega_j: [0.0; 3],
+        };
+        assert!(pair_kinematics(&b).is_none());
+        assert!(pair_kinematics(&Bodies { delta: [0.0; 3], ..b }).is_none());
+        let k = pair_kinematics(&Bodies { delta: [0.0, 0.0, 9.9e-4], ..b }).unwrap();
+        assert_eq!(k.en, [0.0, 0.0, 1.0]);
+        assert!((k.overlap - 1e-5).abs() < 1e-18);
+    }
 }

@@ -26,7 +26,8 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)] // `!(δ > 0)` also catches NaN, as in `normal`.
 
 use crate::normal::Branch;
-use crate::params::{NormalLaw, Shape};
+use crate::model::NormalEnergy;
+use crate::params::NormalLaw;
 use crate::vector::Vec3;
 
 /// The constants of a hysteretic normal law (the paper's Eq. 1, or LIGGGHTS'
@@ -47,19 +48,10 @@ pub struct HystereticEnergy {
     pub chi: f64,
 }
 
-/// (n, χ) of a shape.
-pub fn exponents_of(shape: Shape) -> (f64, f64) {
-    match shape {
-        Shape::Linear => (1.0, 1.0),
-        Shape::Power { n } => (n, n),
-        Shape::PowerChi { n, chi } => (n, chi),
-    }
-}
-
 impl HystereticEnergy {
     /// The energies of the project's law.
     pub fn of_law(law: &NormalLaw) -> Self {
-        let (n, chi) = exponents_of(law.shape);
+        let (n, chi) = law.shape.exponents();
         HystereticEnergy { k1: law.k1, k2: law.k2, kadh: law.kadh, f0: law.f0, n, chi }
     }
 
@@ -154,6 +146,17 @@ impl HystereticEnergy {
                     - self.line_energy(overlap, max_after)
             }
             Branch::Elastic | Branch::Separated => 0.0,
+        }
+    }
+}
+
+impl HystereticEnergy {
+    /// The energy of one evaluation of the law: stored at (δ, δmax after), and dissipated
+    /// from δmax before to after on `branch`.
+    pub fn normal_energy(&self, overlap: f64, max_before: f64, max_after: f64, branch: Branch) -> NormalEnergy {
+        NormalEnergy {
+            stored: self.elastic_energy(overlap, max_after),
+            plastic: self.plastic_dissipation(max_before, overlap, max_after, branch),
         }
     }
 }

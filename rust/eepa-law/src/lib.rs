@@ -1,13 +1,26 @@
 //! # eepa-law
 //!
 //! The elasto-plastic adhesive DEM contact law of Thakur, Morrissey, Sun, Chen and Ooi
-//! (the paper's Eq. 1, and Eq. 2 for n = 1), with LIGGGHTS-compatible tangential and rolling
-//! sub-models and Hertz–Mindlin for particle–wall contacts.
+//! (the paper's Eq. 1, and Eq. 2 for n = 1), LIGGGHTS 3.8's own normal models, and
+//! LIGGGHTS-compatible tangential and rolling sub-models.
 //!
 //! The law is data in, data out: [`PairParams`] are validated once per type pair into a
 //! [`Law`]; a contact's state is a few doubles of history that live in the host engine's
 //! storage; the kernels are pure functions with no allocation, I/O or globals. The same
 //! functions serve the LIGGGHTS shim (through the C ABI crate) and the mini-solver.
+//!
+//! Modules, in the order a contact flows through them:
+//!
+//! - [`params`]: what a user gives per type pair, its rules, and the validated [`Law`].
+//! - [`model`]: the sub-model interface: what every normal, tangential and rolling model
+//!   declares (history and its sign under a pair swap, time-step stiffness, energies).
+//! - [`normal`]: Eq. 1, and the law as a normal model ([`normal::EepaNormal`]).
+//! - [`native`]: LIGGGHTS' `hooke/stiffness`, `edinburgh/stiffness` and `hertz` as normal models.
+//! - [`tangential`], [`rolling`]: the tangential and rolling sub-models.
+//! - [`contact`]: kinematics and the one assembly of a contact ([`contact::pair`],
+//!   [`contact::wall`]) over any normal model.
+//! - [`energy`], [`timestep`]: closed-form energies and stable time-step estimates.
+//! - [`vector`]: three-vectors as arrays.
 //!
 //! Sub-models are chosen once per run: [`with_shape!`] turns the exponents into a concrete
 //! type, so the per-contact code is monomorphised and `n = 1` never calls `pow`.
@@ -18,7 +31,7 @@
 
 pub mod contact;
 pub mod energy;
-pub mod hertz;
+pub mod model;
 pub mod native;
 pub mod normal;
 pub mod params;
@@ -27,11 +40,11 @@ pub mod tangential;
 pub mod timestep;
 pub mod vector;
 
-pub use contact::{pair_contact, pair_contact_with, pair_kinematics, wall_kinematics, Bodies, ContactForces, Kinematics};
-pub use hertz::{HertzLaw, HertzParams, Material};
-pub use normal::{hysteresis, normal_force, Branch, Exponents, Hysteresis, Linear, NormalForce, Power, PowerChi};
+pub use contact::{pair_kinematics, wall_kinematics, Bodies, ContactForces, Kinematics, SubModels};
+pub use model::{HistoryValue, Layout, NormalContact, NormalEnergy, NormalModel, PairConstants};
+pub use normal::{hysteresis, normal_force, Branch, EepaNormal, Exponents, Hysteresis, Linear, NormalForce, Power, PowerChi};
 pub use params::{
-    FrictionLimit, Law, NormalLaw, NormalParams, PairParams, ParamError, RollingModel, Shape, TangentialModel,
+    FrictionLimit, Law, NormalLaw, NormalParams, PairParams, Param, ParamError, RollingModel, Shape, TangentialModel,
 };
 pub use vector::Vec3;
 

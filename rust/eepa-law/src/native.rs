@@ -12,99 +12,13 @@
 //!   LIGGGHTS tests a k_adh that is always 0 there), i.e. it removes adhesion altogether.
 //! - `hertz` (normal_model_hertz.h), particle–particle and particle–wall, with `limitForce`.
 //!
-//! and the glue that LIGGGHTS' `tangential history|no_history|off` and `rolling_friction
-//! cdt|epsd2|off` (plus the paper's EDEM form) apply on top of any normal model, for a pair and
-//! for a wall ([`finish_pair`], [`finish_wall`]). [`wall_kinematics`] reproduces how
-//! `fix wall/gran` feeds the default surface model (distance r = R − δ, not |delta|).
+//! Each is a [`NormalModel`] ([`HookeStiffness`], [`EdinburghNormal`], [`Hertz`]), which
+//! [`crate::contact::pair`] and [`crate::contact::wall`] combine with LIGGGHTS' tangential and
+//! rolling models.
 
-use crate::contact::{assemble, Bodies, ContactForces, Kinematics};
-use crate::normal::{Branch, Exponents, NormalForce};
-use crate::params::RollingModel;
-use crate::rolling::{self, RollingTorque};
-use crate::tangential::{self, Tangential};
-use crate::vector::{remove_normal, Vec3};
-
-/// What a LIGGGHTS normal model leaves in `sidata` for the tangential and rolling models.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct NativeNormal {
-    /// Total normal force applied, N (positive repulsive), after `limitForce`.
-    pub force: f64,
-    /// sidata.Fn as the tangential and rolling models read it, N: `force`, except for the
-    /// EEPA friction limit (Fn + kadh δ^χ − f0).
-    pub friction_normal_force: f64,
-    /// sidata.kn, N/m.
-    pub kn: f64,
-    /// sidata.kt, N/m.
-    pub kt: f64,
-    /// sidata.gamman, kg/s.
-    pub gamman: f64,
-    /// sidata.gammat, kg/s (0 with `tangential_damping off`).
-    pub gammat: f64,
-    pub branch: Branch,
-}
-
-impl NativeNormal {
-    /// The normal part of a contact of the project's EEPA law (eepa-law's `normal_force`), as
-    /// the LIGGGHTS shim hands it to LIGGGHTS' sub-models: kn = the secant stiffness, kt = kT/k1
-    /// of it, γt from kt, and (with the EEPA friction limit) sidata.Fn = Fn + kadh δ^χ − f0.
-    pub fn from_eepa<E: Exponents>(
-        exponents: E,
-        law: &crate::params::Law,
-        normal: &NormalForce,
-        overlap: f64,
-        effective_mass: f64,
-        tangential_damping: bool,
-        eepa_friction_limit: bool,
-    ) -> NativeNormal {
-        let kt = law.params.tangential_stiffness_ratio * normal.stiffness;
-        let gammat =
-            if tangential_damping { crate::normal::damping_coefficient(&law.normal, effective_mass, kt) } else { 0.0 };
-        Self::from_eepa_damped(exponents, law, normal, overlap, eepa_friction_limit, gammat)
-    }
-
-    /// [`NativeNormal::from_eepa`] with γt given (engines that cache it per pair).
-    #[inline(always)]
-    pub fn from_eepa_damped<E: Exponents>(
-        exponents: E,
-        law: &crate::params::Law,
-        normal: &NormalForce,
-        overlap: f64,
-        eepa_friction_limit: bool,
-        gammat: f64,
-    ) -> NativeNormal {
-        let kt = law.params.tangential_stiffness_ratio * normal.stiffness;
-        let friction_normal_force = if eepa_friction_limit {
-            let adhesion = if normal.branch == Branch::Virgin {
-                crate::normal::adhesion_limit(exponents, &law.normal, overlap)
-            } else {
-                normal.adhesion
-            };
-            normal.force + adhesion - law.normal.f0
-        } else {
-            normal.force
-        };
-        NativeNormal {
-            force: normal.force,
-            friction_normal_force,
-            kn: normal.stiffness,
-            kt,
-            gamman: normal.damping,
-            gammat,
-            branch: normal.branch,
-        }
-    }
-
-    fn as_normal_force(&self, elastic_force: f64) -> NormalForce {
-        NormalForce {
-            force: self.force,
-            elastic_force,
-            adhesion: 0.0,
-            stiffness: self.kn,
-            damping: self.gamman,
-            branch: self.branch,
-        }
-    }
-}
+use crate::energy::{hertz_energy, linear_energy, HystereticEnergy};
+use crate::model::{HistoryValue, NormalContact, NormalEnergy, NormalModel, PairConstants};
+use crate::normal::{Branch, Exponents};
 
 /// `hooke/stiffness` constants of one type pair (property values as given in the deck).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -124,7 +38,7 @@ pub struct HookeStiffness {
 
 /// Fn = −γn vn + kn δ (normal_model_hooke_stiffness.h).
 #[inline(always)]
-pub fn hooke_stiffness(p: &HookeStiffness, overlap: f64, normal_velocity: f64, effective_mass: f64) -> NativeNormal {
+pub fn hooke_stiffness(p: &HookeStiffness, overlap: f64, normal_velocity: f64, effective_mass: f64) -> NormalContact {
     let (gamman, mut gammat) = if p.absolute_damping {
         (p.gamman, p.gammat)
     } else {
@@ -139,7 +53,32 @@ pub fn hooke_stiffness(p: &HookeStiffness, overlap: f64, normal_velocity: f64, e
     if p.limit_force && force < 0.0 {
         force = 0.0;
     }
-    NativeNormal { force, friction_normal_force: force, kn: p.kn, kt: p.kt, gamman, gammat, branch: Branch::Elastic }
+    NormalContact {
+        force,
+        friction_normal_force: force,
+        stiffness: p.kn,
+        tangential_stiffness: p.kt,
+        damping: gamman,
+        tangential_damping: gammat,
+        branch: Branch::Elastic,
+    }
+}
+
+impl NormalModel for HookeStiffness {
+    const HISTORY: &'static [HistoryValue] = &[];
+
+    #[inline(always)]
+    fn normal(&self, overlap: f64, normal_velocity: f64, c: &PairConstants, _: &mut [f64]) -> NormalContact {
+        hooke_stiffness(self, overlap, normal_velocity, c[0])
+    }
+
+    fn timestep_stiffness(&self, _: f64) -> Option<f64> {
+        Some(self.kn)
+    }
+
+    fn energy(&self, overlap: f64, _: &[f64], _: &[f64], normal: &NormalContact) -> NormalEnergy {
+        NormalEnergy { stored: linear_energy(normal.stiffness, overlap), plastic: 0.0 }
+    }
 }
 
 /// `edinburgh/stiffness` constants of one type pair with `fixKc on`.
@@ -170,31 +109,19 @@ impl EdinburghStiffness {
     }
 }
 
-/// The `fixKc on` branch of normal_model_edinburgh_stiffness.h. `max_overlap` is the history
-/// value `deltaMax`, m. The exponents n (`overlapExponent`) and χ (`adhesionExponent`) come in
-/// as `E` (see [`crate::with_shape`]); `Linear` is LIGGGHTS' pow(δ, 1) = δ exactly.
+/// The `fixKc on` branch of normal_model_edinburgh_stiffness.h, with γn = `gamman`
+/// ([`EdinburghStiffness::damping`] of the pair's m*). `max_overlap` is the history value
+/// `deltaMax`, m. The exponents n (`overlapExponent`) and χ (`adhesionExponent`) come in as
+/// `E` (see [`crate::with_shape`]); `Linear` is LIGGGHTS' pow(δ, 1) = δ exactly.
 #[inline(always)]
 pub fn edinburgh_stiffness<E: Exponents>(
     exponents: E,
     p: &EdinburghStiffness,
     overlap: f64,
     normal_velocity: f64,
-    effective_mass: f64,
-    max_overlap: &mut f64,
-) -> NativeNormal {
-    edinburgh_stiffness_damped(exponents, p, overlap, normal_velocity, p.damping(effective_mass), max_overlap)
-}
-
-/// [`edinburgh_stiffness`] with γn (`p.damping(m*)`) given.
-#[inline(always)]
-pub fn edinburgh_stiffness_damped<E: Exponents>(
-    exponents: E,
-    p: &EdinburghStiffness,
-    overlap: f64,
-    normal_velocity: f64,
     gamman: f64,
     max_overlap: &mut f64,
-) -> NativeNormal {
+) -> NormalContact {
     let kn = p.k1;
     let k1 = kn;
     let k2 = kn * p.unloading_ratio;
@@ -225,7 +152,60 @@ pub fn edinburgh_stiffness_damped<E: Exponents>(
     if p.limit_force && force < 0.0 && p.pull_off_force == 0.0 {
         force = 0.0;
     }
-    NativeNormal { force, friction_normal_force: force, kn, kt: kn, gamman, gammat, branch }
+    NormalContact {
+        force,
+        friction_normal_force: force,
+        stiffness: kn,
+        tangential_stiffness: kn,
+        damping: gamman,
+        tangential_damping: gammat,
+        branch,
+    }
+}
+
+/// `edinburgh/stiffness` (`fixKc on`) of one type pair as a [`NormalModel`]: its constants and
+/// the exponent type of the run.
+#[derive(Clone, Copy, Debug)]
+pub struct EdinburghNormal<'a, E> {
+    pub params: &'a EdinburghStiffness,
+    pub exponents: E,
+}
+
+/// LIGGGHTS registers `deltaMax` with newton flag "1" (normal_model_edinburgh_stiffness.h), so
+/// it changes sign when the pair is stored from the other side: eepa-dem does the same.
+const EDINBURGH_HISTORY: [HistoryValue; 1] = [HistoryValue { label: c"max_overlap [m]", flips_on_swap: true }];
+
+impl<E: Exponents> NormalModel for EdinburghNormal<'_, E> {
+    const HISTORY: &'static [HistoryValue] = &EDINBURGH_HISTORY;
+
+    /// Slot 1: γn, which depends only on the pair.
+    #[inline(always)]
+    fn pair_constants(&self, effective_mass: f64, effective_radius: f64) -> PairConstants {
+        [effective_mass, self.params.damping(effective_mass), effective_radius, 0.0]
+    }
+
+    #[inline(always)]
+    fn normal(&self, overlap: f64, normal_velocity: f64, c: &PairConstants, history: &mut [f64]) -> NormalContact {
+        edinburgh_stiffness(self.exponents, self.params, overlap, normal_velocity, c[1], &mut history[0])
+    }
+
+    /// k2 = k1 · `UnloadingStiffness`: the unloading branch (n = 1 gives the spring constant).
+    fn timestep_stiffness(&self, _: f64) -> Option<f64> {
+        Some(self.params.k1 * self.params.unloading_ratio)
+    }
+
+    fn energy(&self, overlap: f64, before: &[f64], after: &[f64], normal: &NormalContact) -> NormalEnergy {
+        self.energy_constants().normal_energy(overlap, before[0], after[0], normal.branch)
+    }
+}
+
+impl<E: Exponents> EdinburghNormal<'_, E> {
+    /// The hysteretic law's constants as the energy closed forms take them.
+    pub fn energy_constants(&self) -> HystereticEnergy {
+        let p = self.params;
+        let (n, chi) = self.exponents.values();
+        HystereticEnergy { k1: p.k1, k2: p.k1 * p.unloading_ratio, kadh: p.adhesion_ratio * p.k1, f0: p.pull_off_force, n, chi }
+    }
 }
 
 /// `hertz` constants of one type pair (LIGGGHTS' Yeff, Geff, betaeff).
@@ -268,7 +248,7 @@ const SQRT_FIVE_OVER_SIX: f64 = 0.912_870_929_175_276_9;
 
 /// normal_model_hertz.h. `effective_radius` is R1R2/(R1+R2) for a pair, R for a wall.
 #[inline(always)]
-pub fn hertz(p: &Hertz, effective_radius: f64, overlap: f64, normal_velocity: f64, effective_mass: f64) -> NativeNormal {
+pub fn hertz(p: &Hertz, effective_radius: f64, overlap: f64, normal_velocity: f64, effective_mass: f64) -> NormalContact {
     let sqrtval = (effective_radius * overlap).sqrt();
     let sn = 2.0 * p.effective_youngs_modulus * sqrtval;
     let st = 8.0 * p.effective_shear_modulus * sqrtval;
@@ -283,180 +263,40 @@ pub fn hertz(p: &Hertz, effective_radius: f64, overlap: f64, normal_velocity: f6
     if p.limit_force && force < 0.0 {
         force = 0.0;
     }
-    NativeNormal { force, friction_normal_force: force, kn, kt, gamman, gammat, branch: Branch::Elastic }
-}
-
-/// LIGGGHTS' tangential sub-model.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Tangent {
-    Off,
-    History,
-    NoHistory,
-}
-
-/// Tangential and rolling models on top of a normal model, as configured for one type pair.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SubModels {
-    pub tangential: Tangent,
-    pub rolling: RollingModel,
-    /// `coefficientFriction` μ.
-    pub friction: f64,
-    /// `coefficientRollingFriction` μr.
-    pub rolling_friction: f64,
-}
-
-impl SubModels {
-    /// Doubles of history the sub-models need after the normal model's: shear (3) for
-    /// `tangential history`, then the epsd2 spring torque (3).
-    pub fn history_len(&self) -> usize {
-        (if self.tangential == Tangent::History { 3 } else { 0 })
-            + (if self.rolling == RollingModel::Epsd2 { 3 } else { 0 })
-    }
-
-    fn rolling_offset(&self) -> usize {
-        if self.tangential == Tangent::History {
-            3
-        } else {
-            0
-        }
+    NormalContact {
+        force,
+        friction_normal_force: force,
+        stiffness: kn,
+        tangential_stiffness: kt,
+        damping: gamman,
+        tangential_damping: gammat,
+        branch: Branch::Elastic,
     }
 }
 
-#[inline(always)]
-fn tangential_force(models: &SubModels, normal: &NativeNormal, kin: &Kinematics, dt: f64, history: &mut [f64], update: bool) -> Tangential {
-    let friction_limit = models.friction * normal.friction_normal_force.abs();
-    match models.tangential {
-        Tangent::Off => Tangential { force: [0.0; 3], sliding: false },
-        Tangent::History => {
-            let shear: &mut Vec3 = (&mut history[0..3]).try_into().expect("history holds the shear");
-            tangential::history_spring(shear, kin.en, kin.tangential_velocity, dt, normal.kt, normal.gammat, friction_limit, update)
-        }
-        Tangent::NoHistory => tangential::viscous(kin.tangential_velocity, normal.gammat, friction_limit),
+impl NormalModel for Hertz {
+    const HISTORY: &'static [HistoryValue] = &[];
+
+    /// Slot 1: R*, the radius the Hertz stiffness takes (the sphere's radius at a wall).
+    #[inline(always)]
+    fn pair_constants(&self, effective_mass: f64, effective_radius: f64) -> PairConstants {
+        [effective_mass, effective_radius, effective_radius, 0.0]
     }
-}
 
-/// Tangential force and rolling torque of a particle pair on top of `normal`, assembled as
-/// LIGGGHTS sums them. `history` is the part after the normal model's
-/// ([`SubModels::history_len`] doubles).
-#[inline(always)]
-pub fn finish_pair(
-    models: &SubModels,
-    normal: &NativeNormal,
-    kin: &Kinematics,
-    bodies: &Bodies,
-    dt: f64,
-    history: &mut [f64],
-    update: bool,
-) -> ContactForces {
-    let reff = rolling::effective_radius(bodies.radius_i, Some(bodies.radius_j));
-    finish_pair_with_radius(models, normal, kin, bodies, reff, dt, history, update)
-}
-
-/// [`finish_pair`] with the rolling lever arm R* = RiRj/(Ri+Rj) given (engines cache it).
-#[allow(clippy::too_many_arguments)]
-#[inline(always)]
-pub fn finish_pair_with_radius(
-    models: &SubModels,
-    normal: &NativeNormal,
-    kin: &Kinematics,
-    bodies: &Bodies,
-    effective_radius: f64,
-    dt: f64,
-    history: &mut [f64],
-    update: bool,
-) -> ContactForces {
-    let tangential = tangential_force(models, normal, kin, dt, history, update);
-    let relative_spin =
-        [bodies.omega_i[0] - bodies.omega_j[0], bodies.omega_i[1] - bodies.omega_j[1], bodies.omega_i[2] - bodies.omega_j[2]];
-    let reff = || effective_radius;
-    let rolling = match models.rolling {
-        RollingModel::Off => RollingTorque::default(),
-        RollingModel::Cdt => rolling::cdt(kin.en, relative_spin, normal.kn, kin.overlap, reff(), models.rolling_friction),
-        RollingModel::Edem => rolling::edem(
-            normal.friction_normal_force,
-            models.rolling_friction,
-            bodies.radius_i,
-            bodies.omega_i,
-            Some((bodies.radius_j, bodies.omega_j)),
-        ),
-        RollingModel::Epsd2 => {
-            let offset = models.rolling_offset();
-            let spring: &mut Vec3 = (&mut history[offset..offset + 3]).try_into().expect("history holds the spring");
-            rolling::epsd2(spring, kin.en, relative_spin, normal.kt, reff(), normal.friction_normal_force, models.rolling_friction, dt, update)
-        }
-    };
-    assemble(kin, normal.as_normal_force(normal.force), tangential, rolling)
-}
-
-#[allow(clippy::neg_cmp_op_on_partial_ord)]
-/// `rolling_friction cdt` at a wall, in rolling_model_cdt.h's wall order:
-/// r = μr (kn δ) ŵ R, with w = LIGGGHTS' contact spin `wr`, torsion removed.
-#[inline(always)]
-pub fn cdt_wall(en: Vec3, contact_spin: Vec3, kn: f64, overlap: f64, radius: f64, rolling_friction: f64) -> RollingTorque {
-    let [w1, w2, w3] = contact_spin;
-    let spin = (w1 * w1 + w2 * w2 + w3 * w3).sqrt();
-    if !(spin > 0.0) {
-        return RollingTorque::default();
+    #[inline(always)]
+    fn normal(&self, overlap: f64, normal_velocity: f64, c: &PairConstants, _: &mut [f64]) -> NormalContact {
+        hertz(self, c[1], overlap, normal_velocity, c[0])
     }
-    let fn_rolling = overlap * kn;
-    let r = [
-        rolling_friction * fn_rolling * w1 / spin * radius,
-        rolling_friction * fn_rolling * w2 / spin * radius,
-        rolling_friction * fn_rolling * w3 / spin * radius,
-    ];
-    let r = remove_normal(r, en);
-    RollingTorque { torque_i: [-r[0], -r[1], -r[2]], torque_j: r }
-}
 
-/// Tangential force and rolling torque of a sphere at a wall (area ratio 1, as for primitive
-/// and mesh walls in LIGGGHTS 3.8). `torque_j` of the result is zero.
-#[allow(clippy::too_many_arguments)]
-#[inline(always)]
-pub fn finish_wall(
-    models: &SubModels,
-    normal: &NativeNormal,
-    kin: &Kinematics,
-    radius: f64,
-    omega: Vec3,
-    dt: f64,
-    history: &mut [f64],
-    update: bool,
-) -> ContactForces {
-    let tangential = tangential_force(models, normal, kin, dt, history, update);
-    let rolling = match models.rolling {
-        RollingModel::Off => RollingTorque::default(),
-        RollingModel::Cdt => cdt_wall(kin.en, kin.contact_spin, normal.kn, kin.overlap, radius, models.rolling_friction),
-        RollingModel::Edem => rolling::edem(normal.friction_normal_force, models.rolling_friction, radius, omega, None),
-        RollingModel::Epsd2 => {
-            let offset = models.rolling_offset();
-            let spring: &mut Vec3 = (&mut history[offset..offset + 3]).try_into().expect("history holds the spring");
-            rolling::epsd2(spring, kin.en, kin.contact_spin, normal.kt, radius, normal.friction_normal_force, models.rolling_friction, dt, update)
-        }
-    };
-    let mut forces = assemble(kin, normal.as_normal_force(normal.force), tangential, rolling);
-    forces.torque_j = [0.0; 3];
-    forces
-}
+    /// None: kn grows as sqrt(δ); the Rayleigh time bounds the step
+    /// ([`crate::timestep::rayleigh_time`]).
+    fn timestep_stiffness(&self, _: f64) -> Option<f64> {
+        None
+    }
 
-/// Kinematics of a sphere touching a wall, as `fix wall/gran` sets them up: `delta` is the
-/// vector from the wall's contact point to the centre, `wall_overlap` the overlap the wall
-/// geometry found (R − distance, > 0), `wall_velocity` the wall's velocity at the contact.
-/// LIGGGHTS takes r = R − overlap (not |delta|) for the normal en = delta / r, recomputes the
-/// overlap as R − r, and uses the lever R − overlap/2 of the geometric overlap.
-#[inline(always)]
-pub fn wall_kinematics(delta: Vec3, wall_overlap: f64, radius: f64, velocity: Vec3, wall_velocity: Vec3, omega: Vec3) -> Kinematics {
-    let r = radius - wall_overlap;
-    let rinv = 1.0 / r;
-    let en = [delta[0] * rinv, delta[1] * rinv, delta[2] * rinv];
-    let vr = [velocity[0] - wall_velocity[0], velocity[1] - wall_velocity[1], velocity[2] - wall_velocity[2]];
-    let vn = vr[0] * en[0] + vr[1] * en[1] + vr[2] * en[2];
-    let vt = [vr[0] - vn * en[0], vr[1] - vn * en[1], vr[2] - vn * en[2]];
-    let overlap = radius - r;
-    let lever = radius - 0.5 * wall_overlap;
-    let wr = [lever * omega[0] * rinv, lever * omega[1] * rinv, lever * omega[2] * rinv];
-    let [dx, dy, dz] = delta;
-    let vtr = [vt[0] - (dz * wr[1] - dy * wr[2]), vt[1] - (dx * wr[2] - dz * wr[0]), vt[2] - (dy * wr[0] - dx * wr[1])];
-    Kinematics { en, overlap, normal_velocity: vn, tangential_velocity: vtr, lever_i: lever, lever_j: 0.0, contact_spin: wr }
+    fn energy(&self, overlap: f64, _: &[f64], _: &[f64], normal: &NormalContact) -> NormalEnergy {
+        NormalEnergy { stored: hertz_energy(normal.stiffness, overlap), plastic: 0.0 }
+    }
 }
 
 #[cfg(test)]
@@ -480,11 +320,11 @@ mod tests {
     fn edinburgh_virgin_loading_is_k1_delta_plus_damping() {
         let p = edinburgh();
         let mut max = 0.0;
-        let n = edinburgh_stiffness(Linear, &p, 1e-5, 0.0, 1e-6, &mut max);
+        let n = edinburgh_stiffness(Linear, &p, 1e-5, 0.0, p.damping(1e-6), &mut max);
         assert_eq!(n.force, 1e3 * 1e-5);
         assert_eq!(max, 1e-5);
-        assert_eq!((n.kn, n.kt), (1e3, 1e3));
-        assert_eq!(n.gamman, n.gammat);
+        assert_eq!((n.stiffness, n.tangential_stiffness), (1e3, 1e3));
+        assert_eq!(n.damping, n.tangential_damping);
     }
 
     #[test]
@@ -492,7 +332,7 @@ mod tests {
         let p = edinburgh();
         let mut max = 1e-5;
         // k2 (δ − δmax) + k1 δmax < −kadh δ for δ well below the plastic overlap.
-        let n = edinburgh_stiffness(Linear, &p, 5e-6, 0.0, 1e-6, &mut max);
+        let n = edinburgh_stiffness(Linear, &p, 5e-6, 0.0, p.damping(1e-6), &mut max);
         assert_eq!(n.branch, Branch::Adhesive);
         assert_eq!(n.force, -600.0 * 5e-6);
         assert_eq!(max, ((25e3 + 600.0) / (25e3 - 1e3)) * 5e-6);
@@ -502,7 +342,7 @@ mod tests {
     fn edinburgh_limit_force_removes_tension() {
         let p = EdinburghStiffness { limit_force: true, ..edinburgh() };
         let mut max = 1e-5;
-        let n = edinburgh_stiffness(Linear, &p, 5e-6, 0.0, 1e-6, &mut max);
+        let n = edinburgh_stiffness(Linear, &p, 5e-6, 0.0, p.damping(1e-6), &mut max);
         assert_eq!(n.force, 0.0);
     }
 
@@ -510,8 +350,8 @@ mod tests {
     fn edinburgh_elastic_restitution_has_no_damping() {
         let p = EdinburghStiffness { log_restitution: 0.0, ..edinburgh() };
         let mut max = 0.0;
-        let n = edinburgh_stiffness(Linear, &p, 1e-5, -1.0, 1e-6, &mut max);
-        assert_eq!(n.gamman, 0.0);
+        let n = edinburgh_stiffness(Linear, &p, 1e-5, -1.0, p.damping(1e-6), &mut max);
+        assert_eq!(n.damping, 0.0);
     }
 
     #[test]
@@ -527,15 +367,51 @@ mod tests {
         };
         let n = hooke_stiffness(&p, 1e-5, -0.1, 2e-6);
         let gamman = 2e-6 * 10.0;
-        assert_eq!(n.gamman, gamman);
+        assert_eq!(n.damping, gamman);
         assert_eq!(n.force, -gamman * -0.1 + 1e3 * 1e-5);
     }
 
+    fn paper_wall() -> Hertz {
+        Hertz::from_materials(2.6e10, 0.3, 2.6e10, 0.3, 0.5, true, false)
+    }
+
     #[test]
-    fn wall_kinematics_of_a_resting_sphere() {
-        let k = wall_kinematics([0.0, 0.0, 4.9e-4], 1e-5, 5e-4, [0.0; 3], [0.0; 3], [0.0; 3]);
-        assert!((k.en[2] - 1.0).abs() < 1e-15);
-        assert!((k.overlap - 1e-5).abs() < 1e-18);
-        assert_eq!(k.lever_i, 5e-4 - 0.5e-5);
+    fn hertz_force_is_four_thirds_y_sqrt_r_delta_cubed() {
+        let p = paper_wall();
+        let (r, d) = (5e-4, 1e-6);
+        let n = hertz(&p, r, d, 0.0, 1e-6);
+        let expected = 4.0 / 3.0 * p.effective_youngs_modulus * (r * d * d * d).sqrt();
+        assert!((n.force - expected).abs() < 1e-12 * expected);
+        // Y* of two equal materials: E / (2 (1 − ν²)).
+        assert!((p.effective_youngs_modulus - 2.6e10 / (2.0 * 0.91)).abs() < 1.0);
+    }
+
+    #[test]
+    fn hertz_approach_is_damped_repulsively() {
+        let p = paper_wall();
+        let n = hertz(&p, 5e-4, 1e-6, -0.1, 1e-6);
+        assert!(n.damping > 0.0);
+        assert!(n.force > hertz(&p, 5e-4, 1e-6, 0.0, 1e-6).force);
+    }
+
+    #[test]
+    fn pair_constants_cache_what_the_kernels_take() {
+        let p = edinburgh();
+        let model = EdinburghNormal { params: &p, exponents: Linear };
+        let c = model.pair_constants(1e-6, 2.5e-4);
+        assert_eq!(c, [1e-6, p.damping(1e-6), 2.5e-4, 0.0]);
+        let (mut a, mut b) = ([0.0], 0.0);
+        let via_model = model.normal(1e-5, -0.1, &c, &mut a);
+        assert_eq!(via_model, edinburgh_stiffness(Linear, &p, 1e-5, -0.1, p.damping(1e-6), &mut b));
+        assert_eq!(a[0], b);
+        assert_eq!(paper_wall().pair_constants(1e-6, 5e-4)[1], 5e-4);
+    }
+
+    #[test]
+    fn history_declarations() {
+        assert_eq!(HookeStiffness::HISTORY.len() + Hertz::HISTORY.len(), 0);
+        let edinburgh = <EdinburghNormal<Linear> as NormalModel>::HISTORY;
+        assert_eq!(edinburgh.len(), 1);
+        assert!(edinburgh[0].flips_on_swap, "LIGGGHTS' deltaMax is registered with newton flag 1");
     }
 }

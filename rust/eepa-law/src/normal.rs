@@ -22,8 +22,17 @@
 //!
 //! which for n = 1 is LIGGGHTS' `fixKc` update δmax ← (k2 + kadh)/(k2 − k1) δ. With k2 = k1 the
 //! line is the virgin branch itself, the adhesive branch cannot be reached and nothing divides.
+//!
+//! [`EepaNormal`] is the law as a [`NormalModel`]: what it hands LIGGGHTS' tangential and
+//! rolling models (kn, kt = kT/k1 of it, γt, and the normal force that bounds friction), its
+//! history, time-step stiffness and energies.
 
-use crate::params::NormalLaw;
+use crate::contact::{self, Bodies, ContactForces, Kinematics};
+use crate::energy::HystereticEnergy;
+use crate::model::{HistoryValue, NormalContact, NormalEnergy, NormalModel, PairConstants};
+use crate::params::{FrictionLimit, Law, NormalLaw};
+use crate::rolling::effective_radius;
+use crate::timestep::stiffest_tangent;
 
 /// Branch of Eq. 1 a contact is on.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -287,6 +296,152 @@ pub fn adhesion_limit<E: Exponents>(exponents: E, law: &NormalLaw, overlap: f64)
     law.kadh * exponents.pow_chi(overlap, exponents.pow_n(overlap))
 }
 
+/// The law's history: δmax, the largest overlap of the contact's life. A length, the same
+/// seen from either body (the LIGGGHTS shim registers it with newton flag "0").
+pub const EEPA_HISTORY: &[HistoryValue] = &[HistoryValue { label: c"max_overlap [m]", flips_on_swap: false }];
+
+/// kadh δ^χ as the friction limit reads it, N: [`NormalForce::adhesion`], except on the
+/// virgin branch with the EEPA limit, where the force did not need it and it is computed.
+#[inline(always)]
+pub fn friction_adhesion<E: Exponents>(exponents: E, law: &NormalLaw, limit: FrictionLimit, normal: &NormalForce, overlap: f64) -> f64 {
+    if limit == FrictionLimit::Eepa && normal.branch == Branch::Virgin {
+        adhesion_limit(exponents, law, overlap)
+    } else {
+        normal.adhesion
+    }
+}
+
+/// The normal force that bounds the tangential force (and the rolling torque), N: Fn itself
+/// (Coulomb, as LIGGGHTS' `tangential history` applies it), or Fn + kadh δ^χ − f0 (the EEPA
+/// limit of Thakur et al. 2014: friction measured from the adhesive limit, so that a contact
+/// pulled to −kadh δ^χ carries none). `adhesion` is [`friction_adhesion`].
+#[inline(always)]
+pub fn friction_normal_force(law: &NormalLaw, limit: FrictionLimit, normal: &NormalForce, adhesion: f64) -> f64 {
+    match limit {
+        FrictionLimit::Coulomb => normal.force,
+        FrictionLimit::Eepa => normal.force + adhesion - law.f0,
+    }
+}
+
+/// The project's law of one type pair as a [`NormalModel`], with the exponent type of the
+/// run ([`crate::with_shape`]).
+#[derive(Clone, Copy, Debug)]
+pub struct EepaNormal<'a, E> {
+    pub law: &'a Law,
+    pub exponents: E,
+}
+
+/// One evaluation of [`EepaNormal`], with the parts the C ABI reports.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EepaEvaluation {
+    /// Eq. 1 with f0 and damping.
+    pub normal: NormalForce,
+    /// kadh δ^χ as the friction limit read it ([`friction_adhesion`]), N.
+    pub adhesion: f64,
+    /// What the tangential and rolling models read.
+    pub contact: NormalContact,
+}
+
+impl<E: Exponents> EepaNormal<'_, E> {
+    /// The normal force at overlap δ and normal velocity vn, with the pair's `constants`
+    /// ([`NormalModel::pair_constants`]); `max_overlap` is the history δmax, m.
+    #[inline(always)]
+    pub fn evaluate(&self, overlap: f64, normal_velocity: f64, c: &PairConstants, max_overlap: &mut f64) -> EepaEvaluation {
+        let (law, p) = (&self.law.normal, &self.law.params);
+        if E::LINEAR {
+            // n = χ = 1: kn = k1 and kt = kT/k1 · k1 are constants, so γn and γt are the
+            // pair's (slots 1 and 3): the expressions of `normal_force`, evaluated once per pair.
+            let hys = hysteresis(self.exponents, law, overlap, max_overlap);
+            if hys.branch != Branch::Separated {
+                let normal = NormalForce {
+                    force: -c[1] * normal_velocity + hys.force + law.f0,
+                    elastic_force: hys.force + law.f0,
+                    adhesion: hys.adhesion,
+                    stiffness: law.k1,
+                    damping: c[1],
+                    branch: hys.branch,
+                };
+                return self.finish(overlap, normal, if p.tangential_damping { c[3] } else { 0.0 });
+            }
+        }
+        let normal = normal_force(self.exponents, law, overlap, normal_velocity, c[0], max_overlap);
+        let kt = p.tangential_stiffness_ratio * normal.stiffness;
+        let gammat = if p.tangential_damping { damping_coefficient(law, c[0], kt) } else { 0.0 };
+        self.finish(overlap, normal, gammat)
+    }
+
+    /// What LIGGGHTS' sub-models read: kn = the secant stiffness, kt = kT/k1 of it, γt, and
+    /// the friction normal force.
+    #[inline(always)]
+    fn finish(&self, overlap: f64, normal: NormalForce, gammat: f64) -> EepaEvaluation {
+        let (law, p) = (&self.law.normal, &self.law.params);
+        let adhesion = friction_adhesion(self.exponents, law, p.friction_limit, &normal, overlap);
+        let contact = NormalContact {
+            force: normal.force,
+            friction_normal_force: friction_normal_force(law, p.friction_limit, &normal, adhesion),
+            stiffness: normal.stiffness,
+            tangential_stiffness: p.tangential_stiffness_ratio * normal.stiffness,
+            damping: normal.damping,
+            tangential_damping: gammat,
+            branch: normal.branch,
+        };
+        EepaEvaluation { normal, adhesion, contact }
+    }
+}
+
+impl<E: Exponents> NormalModel for EepaNormal<'_, E> {
+    const HISTORY: &'static [HistoryValue] = EEPA_HISTORY;
+
+    /// Slots 1 and 3: γn and γt of the virgin stiffness k1 (n = 1 uses them).
+    #[inline(always)]
+    fn pair_constants(&self, effective_mass: f64, effective_radius: f64) -> PairConstants {
+        let law = &self.law.normal;
+        let kt = self.law.params.tangential_stiffness_ratio * law.k1;
+        [effective_mass, damping_coefficient(law, effective_mass, law.k1), effective_radius, damping_coefficient(law, effective_mass, kt)]
+    }
+
+    #[inline(always)]
+    fn normal(&self, overlap: f64, normal_velocity: f64, c: &PairConstants, history: &mut [f64]) -> NormalContact {
+        self.evaluate(overlap, normal_velocity, c, &mut history[0]).contact
+    }
+
+    /// The unloading branch's tangent n k2 δ^(n−1) ([`stiffest_tangent`]).
+    fn timestep_stiffness(&self, overlap: f64) -> Option<f64> {
+        Some(stiffest_tangent(&self.law.normal, overlap))
+    }
+
+    fn energy(&self, overlap: f64, before: &[f64], after: &[f64], normal: &NormalContact) -> NormalEnergy {
+        HystereticEnergy::of_law(&self.law.normal).normal_energy(overlap, before[0], after[0], normal.branch)
+    }
+}
+
+impl Law {
+    /// One particle-pair contact of this law and its sub-models, the exponents dispatched at
+    /// run time: for single calls (the C ABI). Loops over many contacts call
+    /// [`contact::pair`] with an [`EepaNormal`] of a fixed exponent type. `history` holds
+    /// [`Law::layout`]`.len()` doubles (zeros for a new contact).
+    #[allow(clippy::too_many_arguments)]
+    pub fn pair_contact(
+        &self,
+        kin: &Kinematics,
+        bodies: &Bodies,
+        mass_i: f64,
+        mass_j: f64,
+        dt: f64,
+        history: &mut [f64],
+        update: bool,
+    ) -> ContactForces {
+        let effective_mass = mass_i * mass_j / (mass_i + mass_j);
+        let effective_radius = effective_radius(bodies.radius_i, Some(bodies.radius_j));
+        let sub = self.sub_models();
+        crate::with_shape!(self.normal.shape, e => {
+            let model = EepaNormal { law: self, exponents: e };
+            let constants = model.pair_constants(effective_mass, effective_radius);
+            contact::pair(&model, &sub, kin, bodies, &constants, dt, history, update)
+        })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -326,5 +481,47 @@ mod tests {
         let mut max = 1e-5;
         hysteresis(Linear, &law, f64::NAN, &mut max);
         assert_eq!(max, 0.0);
+    }
+
+    #[test]
+    fn cached_damping_gives_the_bits_of_the_per_contact_form() {
+        use crate::params::PairParams;
+        let mut params = PairParams::default();
+        params.normal.restitution = 0.5;
+        params.friction_limit = FrictionLimit::Eepa;
+        let law = params.validate().unwrap();
+        let model = EepaNormal { law: &law, exponents: Linear };
+        let c = model.pair_constants(2e-6, 2.5e-4);
+        for (overlap, start) in [(1e-5, 0.0), (0.99e-5, 1e-5), (5e-6, 1e-5)] {
+            let (mut cached, mut plain) = (start, start);
+            let a = model.evaluate(overlap, -0.01, &c, &mut cached);
+            // The general path: γ from the secant stiffness per contact.
+            let n = normal_force(Linear, &law.normal, overlap, -0.01, 2e-6, &mut plain);
+            assert_eq!(a.normal, n);
+            assert_eq!(cached, plain);
+            let kt = law.params.tangential_stiffness_ratio * n.stiffness;
+            assert_eq!(a.contact.tangential_damping, damping_coefficient(&law.normal, 2e-6, kt));
+        }
+    }
+
+    #[test]
+    fn eepa_friction_limit_measures_from_the_adhesive_limit() {
+        use crate::params::PairParams;
+        let mut params = PairParams::default();
+        params.friction_limit = FrictionLimit::Eepa;
+        let law = params.validate().unwrap();
+        let model = EepaNormal { law: &law, exponents: Linear };
+        let c = model.pair_constants(1e-6, 2.5e-4);
+        // Virgin branch: Fn + kadh δ.
+        let e = model.evaluate(1e-5, 0.0, &c, &mut 0.0);
+        assert_eq!(e.contact.friction_normal_force, 1e3 * 1e-5 + 600.0 * 1e-5);
+        // On the adhesive limit the friction normal force is zero.
+        let e = model.evaluate(5e-6, 0.0, &c, &mut 1e-5);
+        assert_eq!(e.normal.branch, Branch::Adhesive);
+        assert_eq!(e.contact.friction_normal_force, 0.0);
+        params.friction_limit = FrictionLimit::Coulomb;
+        let law = params.validate().unwrap();
+        let e = EepaNormal { law: &law, exponents: Linear }.evaluate(5e-6, 0.0, &c, &mut 1e-5);
+        assert_eq!(e.contact.friction_normal_force, e.contact.force);
     }
 }

@@ -4,6 +4,9 @@
 use std::f64::consts::PI;
 use std::fmt;
 
+use crate::contact::SubModels;
+use crate::model::Layout;
+
 /// The hysteretic normal law of the paper's Eq. 1 (Eq. 2 for n = 1), with EEPA's constant
 /// pull-off force and viscous damping.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -105,11 +108,54 @@ impl Default for PairParams {
     }
 }
 
+/// A parameter of [`PairParams`], as a code: what a failed validation was about, so that a
+/// host can name its own input for it (the LIGGGHTS shim names the deck property) without
+/// reading the message. The numbers are the C ABI's `eepa_param` codes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[repr(i32)]
+pub enum Param {
+    LoadingStiffness = 1,
+    UnloadingStiffness = 2,
+    AdhesionStiffness = 3,
+    OverlapExponent = 4,
+    AdhesionExponent = 5,
+    PullOffForce = 6,
+    Restitution = 7,
+    TangentialStiffnessRatio = 8,
+    Friction = 9,
+    RollingFriction = 10,
+    TangentialModel = 11,
+    RollingModel = 12,
+    FrictionLimit = 13,
+    TangentialDamping = 14,
+}
+
+impl Param {
+    /// The parameter's name as the Rust and C structs spell it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Param::LoadingStiffness => "loading_stiffness",
+            Param::UnloadingStiffness => "unloading_stiffness",
+            Param::AdhesionStiffness => "adhesion_stiffness",
+            Param::OverlapExponent => "overlap_exponent",
+            Param::AdhesionExponent => "adhesion_exponent",
+            Param::PullOffForce => "pull_off_force",
+            Param::Restitution => "restitution",
+            Param::TangentialStiffnessRatio => "tangential_stiffness_ratio",
+            Param::Friction => "friction",
+            Param::RollingFriction => "rolling_friction",
+            Param::TangentialModel => "tangential_model",
+            Param::RollingModel => "rolling_model",
+            Param::FrictionLimit => "friction_limit",
+            Param::TangentialDamping => "tangential_damping",
+        }
+    }
+}
+
 /// A parameter that broke a rule. Its `Display` is one line naming both.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ParamError {
-    /// The parameter's name as the Rust and C structs spell it.
-    pub parameter: &'static str,
+    pub parameter: Param,
     /// The value given.
     pub value: f64,
     /// The rule, in words ("must be > 0").
@@ -118,13 +164,13 @@ pub struct ParamError {
 
 impl fmt::Display for ParamError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "parameter {} = {:e} is invalid: {}", self.parameter, self.value, self.rule)
+        write!(f, "parameter {} = {:e} is invalid: {}", self.parameter.name(), self.value, self.rule)
     }
 }
 
 impl std::error::Error for ParamError {}
 
-fn check(parameter: &'static str, value: f64, ok: bool, rule: impl Into<String>) -> Result<(), ParamError> {
+fn check(parameter: Param, value: f64, ok: bool, rule: impl Into<String>) -> Result<(), ParamError> {
     if value.is_finite() && ok {
         Ok(())
     } else if !value.is_finite() {
@@ -143,6 +189,28 @@ pub enum Shape {
     Power { n: f64 },
     /// χ ≠ n.
     PowerChi { n: f64, chi: f64 },
+}
+
+impl Shape {
+    /// The shape of δ^n and δ^χ: the one place where exponents become a [`Shape`].
+    pub fn of(n: f64, chi: f64) -> Shape {
+        if n == 1.0 && chi == 1.0 {
+            Shape::Linear
+        } else if chi == n {
+            Shape::Power { n }
+        } else {
+            Shape::PowerChi { n, chi }
+        }
+    }
+
+    /// (n, χ) as numbers.
+    pub fn exponents(self) -> (f64, f64) {
+        match self {
+            Shape::Linear => (1.0, 1.0),
+            Shape::Power { n } => (n, n),
+            Shape::PowerChi { n, chi } => (n, chi),
+        }
+    }
 }
 
 /// Validated normal-law constants.
@@ -178,33 +246,26 @@ impl NormalParams {
         let k2 = self.unloading_stiffness;
         let kadh = self.adhesion_stiffness;
         let n = self.overlap_exponent;
-        check("loading_stiffness", k1, k1 > 0.0, "must be > 0 (k1)")?;
-        check(
-            "unloading_stiffness",
+        check(Param::LoadingStiffness, k1, k1 > 0.0, "must be > 0 (k1)")?;
+        check(Param::UnloadingStiffness,
             k2,
             k2 >= k1,
             format!("must be >= loading_stiffness = {k1:e} (k2 >= k1)"),
         )?;
-        check("adhesion_stiffness", kadh, kadh >= 0.0, "must be >= 0 (kadh)")?;
-        check("overlap_exponent", n, n > 0.0, "must be > 0 (n)")?;
+        check(Param::AdhesionStiffness, kadh, kadh >= 0.0, "must be >= 0 (kadh)")?;
+        check(Param::OverlapExponent, n, n > 0.0, "must be > 0 (n)")?;
         let chi = match self.adhesion_exponent {
             None => n,
             Some(chi) => {
-                check("adhesion_exponent", chi, chi > 0.0, "must be > 0 (chi)")?;
+                check(Param::AdhesionExponent, chi, chi > 0.0, "must be > 0 (chi)")?;
                 chi
             }
         };
-        check("pull_off_force", self.pull_off_force, true, "")?;
+        check(Param::PullOffForce, self.pull_off_force, true, "")?;
         let e = self.restitution;
-        check("restitution", e, e > 0.0 && e <= 1.0, "must be in (0, 1]")?;
+        check(Param::Restitution, e, e > 0.0 && e <= 1.0, "must be in (0, 1]")?;
 
-        let shape = if n == 1.0 && chi == 1.0 {
-            Shape::Linear
-        } else if chi == n {
-            Shape::Power { n }
-        } else {
-            Shape::PowerChi { n, chi }
-        };
+        let shape = Shape::of(n, chi);
         Ok(NormalLaw {
             k1,
             k2,
@@ -234,49 +295,26 @@ impl PairParams {
     pub fn validate(&self) -> Result<Law, ParamError> {
         let normal = self.normal.validate()?;
         let ratio = self.tangential_stiffness_ratio;
-        check("tangential_stiffness_ratio", ratio, ratio > 0.0, "must be > 0 (kT / k1)")?;
-        check("friction", self.friction, self.friction >= 0.0, "must be >= 0")?;
-        check("rolling_friction", self.rolling_friction, self.rolling_friction >= 0.0, "must be >= 0")?;
+        check(Param::TangentialStiffnessRatio, ratio, ratio > 0.0, "must be > 0 (kT / k1)")?;
+        check(Param::Friction, self.friction, self.friction >= 0.0, "must be >= 0")?;
+        check(Param::RollingFriction, self.rolling_friction, self.rolling_friction >= 0.0, "must be >= 0")?;
         Ok(Law { params: *self, normal })
     }
 }
 
 impl Law {
-    /// Doubles of contact history this configuration needs: the maximum overlap, then the
-    /// shear displacement (tangential history), then the rolling spring torque (epsd2).
-    pub fn history_layout(&self) -> &'static [&'static str] {
-        use RollingModel::Epsd2;
-        use TangentialModel::History;
-        match (self.params.tangential, self.params.rolling) {
-            (History, Epsd2) => &HISTORY_NAMES[..7],
-            (History, _) => &HISTORY_NAMES[..4],
-            (_, Epsd2) => &HISTORY_NAMES_NO_SHEAR[..],
-            _ => &HISTORY_NAMES[..1],
-        }
+    /// The tangential and rolling sub-models of this type pair, as the contact assembly takes them.
+    pub fn sub_models(&self) -> SubModels {
+        let p = &self.params;
+        SubModels { tangential: p.tangential, rolling: p.rolling, friction: p.friction, rolling_friction: p.rolling_friction }
     }
 
-    /// Offset of the rolling-spring torque in the history, if epsd2 is on.
-    pub fn rolling_history_offset(&self) -> Option<usize> {
-        match (self.params.rolling, self.params.tangential) {
-            (RollingModel::Epsd2, TangentialModel::History) => Some(4),
-            (RollingModel::Epsd2, _) => Some(1),
-            _ => None,
-        }
+    /// Where the contact history of this configuration keeps what: the normal law's maximum
+    /// overlap, then the tangential and rolling models' springs (see [`Layout`]).
+    pub fn layout(&self) -> Layout {
+        Layout::new(crate::normal::EEPA_HISTORY, self.params.tangential, self.params.rolling)
     }
 }
-
-/// Names and units of the history doubles, in storage order.
-pub const HISTORY_NAMES: [&str; 7] = [
-    "max_overlap [m]",
-    "shear_x [m]",
-    "shear_y [m]",
-    "shear_z [m]",
-    "rolling_torque_x [N m]",
-    "rolling_torque_y [N m]",
-    "rolling_torque_z [N m]",
-];
-const HISTORY_NAMES_NO_SHEAR: [&str; 4] =
-    ["max_overlap [m]", "rolling_torque_x [N m]", "rolling_torque_y [N m]", "rolling_torque_z [N m]"];
 
 #[cfg(test)]
 mod tests {
@@ -305,7 +343,7 @@ mod tests {
         ];
         for (params, name) in cases {
             let err = params.validate().unwrap_err();
-            assert_eq!(err.parameter, name, "{err}");
+            assert_eq!(err.parameter.name(), name, "{err}");
             assert!(err.to_string().contains(name));
         }
         let err = NormalParams { unloading_stiffness: 999.0, ..base }.validate().unwrap_err();
@@ -333,16 +371,26 @@ mod tests {
     #[test]
     fn history_layout_follows_the_sub_models() {
         let mut p = PairParams::default();
-        assert_eq!(p.validate().unwrap().history_layout().len(), 4);
+        assert_eq!(p.validate().unwrap().layout().len(), 4);
         p.rolling = RollingModel::Epsd2;
-        let law = p.validate().unwrap();
-        assert_eq!(law.history_layout().len(), 7);
-        assert_eq!(law.rolling_history_offset(), Some(4));
+        let layout = p.validate().unwrap().layout();
+        assert_eq!(layout.len(), 7);
+        assert_eq!((layout.shear(), layout.rolling_spring()), (Some(1), Some(4)));
         p.tangential = TangentialModel::Off;
-        let law = p.validate().unwrap();
-        assert_eq!(law.history_layout().len(), 4);
-        assert_eq!(law.rolling_history_offset(), Some(1));
+        let layout = p.validate().unwrap().layout();
+        assert_eq!(layout.len(), 4);
+        assert_eq!((layout.shear(), layout.rolling_spring()), (None, Some(1)));
         p.rolling = RollingModel::Cdt;
-        assert_eq!(p.validate().unwrap().history_layout(), &["max_overlap [m]"]);
+        let layout = p.validate().unwrap().layout();
+        assert_eq!(layout.len(), 1);
+        assert_eq!(layout.get(0).map(|v| v.name()), Some("max_overlap [m]"));
+    }
+
+    #[test]
+    fn shapes_of_the_exponents() {
+        assert_eq!(Shape::of(1.0, 1.0), Shape::Linear);
+        assert_eq!(Shape::of(1.5, 1.5), Shape::Power { n: 1.5 });
+        assert_eq!(Shape::of(1.0, 1.2), Shape::PowerChi { n: 1.0, chi: 1.2 });
+        assert_eq!(Shape::of(1.5, 1.2).exponents(), (1.5, 1.2));
     }
 }

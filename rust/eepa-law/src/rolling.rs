@@ -1,7 +1,102 @@
 //! Rolling friction: LIGGGHTS' `cdt` and `epsd2`, and the constant directional torque of
 //! EDEM that the paper used. Each returns the torques on body i and body j, N m.
+//! [`RollingModel::torque`] is the one dispatch from a model to its kernel, for pairs and
+//! walls alike; each model also declares its history and stored energy.
 
+use crate::energy::spring_energy;
+use crate::model::HistoryValue;
+use crate::params::RollingModel;
 use crate::vector::{norm, remove_normal, scale, Vec3};
+
+/// `epsd2`'s spring torque: a vector about the contact, so it changes sign seen from the
+/// other body.
+const SPRING: [HistoryValue; 3] = [
+    HistoryValue { label: c"rolling_torque_x [N m]", flips_on_swap: true },
+    HistoryValue { label: c"rolling_torque_y [N m]", flips_on_swap: true },
+    HistoryValue { label: c"rolling_torque_z [N m]", flips_on_swap: true },
+];
+
+/// What a rolling model reads at one contact.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RollingInput {
+    /// Unit normal from body j (or the wall) to body i.
+    pub en: Vec3,
+    /// The spin `cdt` and `epsd2` resist, rad/s: ωi − ωj for a pair, LIGGGHTS' contact spin
+    /// `wr` at a wall.
+    pub spin: Vec3,
+    /// δ, m.
+    pub overlap: f64,
+    /// The normal force the model bounds its torque by (sidata.Fn), N.
+    pub normal_force: f64,
+    /// kn, N/m (`cdt`).
+    pub normal_stiffness: f64,
+    /// kt, N/m (`epsd2`: kr = kt R*²).
+    pub tangential_stiffness: f64,
+    /// R* = RiRj/(Ri+Rj) for a pair, Ri at a wall, m.
+    pub effective_radius: f64,
+    /// Ri, m, and ωi, rad/s (`edem`: each body's own).
+    pub radius_i: f64,
+    pub omega_i: Vec3,
+    /// Rj and ωj; `None` at a wall.
+    pub body_j: Option<(f64, Vec3)>,
+    /// Time step, s (`epsd2`).
+    pub dt: f64,
+}
+
+impl RollingModel {
+    /// The model's history doubles: the spring torque for `epsd2`, none otherwise.
+    pub const fn history(self) -> &'static [HistoryValue] {
+        match self {
+            RollingModel::Epsd2 => &SPRING,
+            RollingModel::Off | RollingModel::Cdt | RollingModel::Edem => &[],
+        }
+    }
+
+    /// Energy the rolling spring stores, J: |M|² / (2 kr) with kr = kt R*² for `epsd2`
+    /// (`history` is the model's share), nothing for the purely dissipative models.
+    pub fn stored_energy(self, tangential_stiffness: f64, effective_radius: f64, history: &[f64]) -> f64 {
+        if self != RollingModel::Epsd2 {
+            return 0.0;
+        }
+        let kr = tangential_stiffness * effective_radius * effective_radius;
+        if kr > 0.0 {
+            spring_energy(1.0 / kr, [history[0], history[1], history[2]])
+        } else {
+            0.0
+        }
+    }
+
+    /// The torques of this model with coefficient μr = `rolling_friction` at one contact.
+    /// `spring` is the model's share of the history (3 doubles for `epsd2`); `update` false
+    /// evaluates without advancing it. At a wall (`input.body_j` is `None`) `cdt` computes in
+    /// the order of LIGGGHTS' wall code, so that both engines round alike.
+    #[inline(always)]
+    pub fn torque(self, input: &RollingInput, rolling_friction: f64, spring: &mut [f64], update: bool) -> RollingTorque {
+        let i = input;
+        match self {
+            RollingModel::Off => RollingTorque::default(),
+            RollingModel::Cdt => match i.body_j {
+                Some(_) => cdt(i.en, i.spin, i.normal_stiffness, i.overlap, i.effective_radius, rolling_friction),
+                None => cdt_wall(i.en, i.spin, i.normal_stiffness, i.overlap, i.effective_radius, rolling_friction),
+            },
+            RollingModel::Edem => edem(i.normal_force, rolling_friction, i.radius_i, i.omega_i, i.body_j),
+            RollingModel::Epsd2 => {
+                let spring: &mut Vec3 = (&mut spring[..3]).try_into().expect("history holds the spring");
+                epsd2(
+                    spring,
+                    i.en,
+                    i.spin,
+                    i.tangential_stiffness,
+                    i.effective_radius,
+                    i.normal_force,
+                    rolling_friction,
+                    i.dt,
+                    update,
+                )
+            }
+        }
+    }
+}
 
 /// Torques on the two bodies.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
@@ -47,6 +142,25 @@ pub fn cdt(
     let magnitude_over_spin = rolling_friction * normal_stiffness * overlap * effective_radius / spin;
     let r = remove_normal(scale(relative_spin, magnitude_over_spin), en);
     RollingTorque::opposed(r)
+}
+
+/// `rolling_friction cdt` at a wall, in rolling_model_cdt.h's wall order:
+/// r = μr (kn δ) ŵ R, with w = LIGGGHTS' contact spin `wr`, torsion removed.
+#[allow(clippy::neg_cmp_op_on_partial_ord)]
+#[inline(always)]
+pub fn cdt_wall(en: Vec3, contact_spin: Vec3, kn: f64, overlap: f64, radius: f64, rolling_friction: f64) -> RollingTorque {
+    let [w1, w2, w3] = contact_spin;
+    let spin = (w1 * w1 + w2 * w2 + w3 * w3).sqrt();
+    if !(spin > 0.0) {
+        return RollingTorque::default();
+    }
+    let fn_rolling = overlap * kn;
+    let r = [
+        rolling_friction * fn_rolling * w1 / spin * radius,
+        rolling_friction * fn_rolling * w2 / spin * radius,
+        rolling_friction * fn_rolling * w3 / spin * radius,
+    ];
+    RollingTorque::opposed(remove_normal(r, en))
 }
 
 /// EDEM's default rolling friction, the paper's choice: each body gets −μr |Fn| R_k ω̂_k,

@@ -1,9 +1,39 @@
 //! Tangential force: LIGGGHTS' `tangential history` (incremental spring, Coulomb limit) and
-//! `tangential no_history` (viscous, Coulomb limit). The friction limit itself (μ|Fn| or the
-//! EEPA form) is computed by the caller and passed in as a force.
+//! `tangential no_history` (viscous, Coulomb limit), and what each declares as a sub-model
+//! (history, stored energy). The friction limit itself (μ|Fn| or the EEPA form) comes from
+//! the normal model ([`crate::model::NormalContact::friction_normal_force`]).
 
+use crate::energy::spring_energy;
+use crate::model::HistoryValue;
+use crate::params::TangentialModel;
 use crate::vector::{dot, norm, Vec3};
 
+/// `tangential history`'s shear displacement: a vector in the tangent plane, so it changes
+/// sign seen from the other body.
+const SHEAR: [HistoryValue; 3] = [
+    HistoryValue { label: c"shear_x [m]", flips_on_swap: true },
+    HistoryValue { label: c"shear_y [m]", flips_on_swap: true },
+    HistoryValue { label: c"shear_z [m]", flips_on_swap: true },
+];
+
+impl TangentialModel {
+    /// The model's history doubles: the shear displacement for `history`, none otherwise.
+    pub const fn history(self) -> &'static [HistoryValue] {
+        match self {
+            TangentialModel::History => &SHEAR,
+            TangentialModel::Off | TangentialModel::NoHistory => &[],
+        }
+    }
+
+    /// Energy the tangential spring stores, J: ½ kt |s|² for `history` (`history` is the
+    /// model's share, `tangential_stiffness` kt in N/m), nothing for the viscous models.
+    pub fn stored_energy(self, tangential_stiffness: f64, history: &[f64]) -> f64 {
+        match self {
+            TangentialModel::History => spring_energy(tangential_stiffness, [history[0], history[1], history[2]]),
+            TangentialModel::Off | TangentialModel::NoHistory => 0.0,
+        }
+    }
+}
 
 /// Tangential force on body i, N, and whether the friction limit was active.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -52,11 +52,7 @@ fn pow(x: f64, e: f64) -> f64 {
 }
 
 fn exponents(law: &NormalLaw) -> (f64, f64) {
-    match law.shape {
-        eepa_law::Shape::Linear => (1.0, 1.0),
-        eepa_law::Shape::Power { n } => (n, n),
-        eepa_law::Shape::PowerChi { n, chi } => (n, chi),
-    }
+    law.shape.exponents()
 }
 
 proptest! {

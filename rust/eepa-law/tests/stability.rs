@@ -17,7 +17,7 @@
 //!   bounded, above it (1.1 ×) it grows without bound — for n = 1 and, at small amplitude,
 //!   for n = 1.5 (tangent stiffness n k2 δ^(n−1)).
 
-use eepa_law::contact::{pair_contact, Bodies, Kinematics};
+use eepa_law::contact::{Bodies, Kinematics};
 use eepa_law::timestep::spring_timestep;
 use eepa_law::{hysteresis, with_shape, Branch, NormalLaw, NormalParams, PairParams, RollingModel, TangentialModel};
 
@@ -35,11 +35,7 @@ fn law(k1: f64, k2_over_k1: f64, kadh_over_k2: f64, n: f64, chi: Option<f64>) ->
 }
 
 fn exponents(law: &NormalLaw) -> (f64, f64) {
-    match law.shape {
-        eepa_law::Shape::Linear => (1.0, 1.0),
-        eepa_law::Shape::Power { n } => (n, n),
-        eepa_law::Shape::PowerChi { n, chi } => (n, chi),
-    }
+    law.shape.exponents()
 }
 
 fn line(from: f64, to: f64, steps: usize) -> impl Iterator<Item = f64> {
@@ -179,7 +175,7 @@ fn zero_and_denormal_overlaps_through_the_whole_contact_are_finite() {
                 };
                 let mut history = [0.0; 7];
                 for update in [false, true, true] {
-                    let c = pair_contact(&law, &kin, &bodies, 2e-6, 2e-6, 1e-6, &mut history[..law.history_layout().len()], update);
+                    let c = law.pair_contact(&kin, &bodies, 2e-6, 2e-6, 1e-6, &mut history[..law.layout().len()], update);
                     let all = c.force_i.iter().chain(&c.torque_i).chain(&c.torque_j);
                     assert!(all.copied().all(f64::is_finite), "n {n}, χ {chi:?}, {rolling:?}, δ {overlap:e}: {c:?}");
                     assert!(history.iter().all(|h| h.is_finite()));

@@ -678,6 +678,18 @@ fn unloading_stiffness_below_loading_stiffness_stops_naming_the_property() {
 }
 
 #[test]
+fn restitution_out_of_range_stops_naming_the_property() {
+    // The law reports the failing parameter as a code; the shim maps it to the deck's name.
+    let law = Law {
+        restitution: 1.5,
+        ..SEPARATING
+    };
+    let text = failure_of(&two_sphere_deck(Model::Eepa, law, IMPACT, ""));
+    assert!(text.contains("property coefficientRestitution"), "{text}");
+    assert!(text.contains("must be in (0, 1]"), "{text}");
+}
+
+#[test]
 fn missing_property_stops_naming_it() {
     let deck = two_sphere_deck(Model::Eepa, SEPARATING, IMPACT, "")
         .lines()

@@ -37,6 +37,10 @@ int main(void) {
     CHECK(eepa_history_name(&prepared, 0, &name) == EEPA_OK && strcmp(name, "max_overlap [m]") == 0, "name 0");
     CHECK(eepa_history_name(&prepared, 4, &name) == EEPA_OK && strcmp(name, "rolling_torque_x [N m]") == 0, "name 4");
     CHECK(eepa_history_name(&prepared, 7, &name) == EEPA_ERR_OUT_OF_RANGE, "name 7 out of range");
+    int32_t flips = -1;
+    CHECK(eepa_history_flips(&prepared, 0, &flips) == EEPA_OK && flips == 0, "max overlap keeps its sign");
+    CHECK(eepa_history_flips(&prepared, 1, &flips) == EEPA_OK && flips == 1, "shear changes sign");
+    CHECK(eepa_history_flips(&prepared, 7, &flips) == EEPA_ERR_OUT_OF_RANGE, "flips 7 out of range");
 
     /* Normal force: virgin loading to 1e-5 m gives k1 delta = 1e-2 N. */
     double history[EEPA_MAX_HISTORY] = {0};
@@ -44,6 +48,7 @@ int main(void) {
     eepa_normal_output out;
     CHECK(eepa_normal_force(&prepared, &in, history, &out) == EEPA_OK, "normal force");
     CHECK(fabs(out.force - 1e-2) < 1e-15 && out.branch == EEPA_BRANCH_VIRGIN, "F = %g", out.force);
+    CHECK(out.friction_normal_force == out.force, "Coulomb limit: friction reads Fn (%g)", out.friction_normal_force);
     CHECK(history[0] == 1e-5, "max overlap %g", history[0]);
     CHECK(fabs(out.tangential_stiffness - 1e3 * 2.0 / 7.0) < 1e-9, "kt %g", out.tangential_stiffness);
     in.overlap = 0.5e-5; /* onto the adhesive branch */
@@ -112,9 +117,11 @@ int main(void) {
     badp.unloading_stiffness = 500.0;
     CHECK(eepa_prepare(&badp, &prepared) == EEPA_ERR_INVALID_PARAM, "k2 < k1");
     CHECK(strstr(eepa_last_error(), "unloading_stiffness") && strstr(eepa_last_error(), "k2 >= k1"), "%s", eepa_last_error());
+    CHECK(eepa_last_error_param() == EEPA_PARAM_UNLOADING_STIFFNESS, "param code %d", eepa_last_error_param());
     badp = params;
     badp.rolling_model = 9;
     CHECK(eepa_prepare(&badp, &prepared) == EEPA_ERR_INVALID_PARAM, "unknown rolling model");
+    CHECK(eepa_last_error_param() == EEPA_PARAM_ROLLING_MODEL, "param code %d", eepa_last_error_param());
 
     if (failures == 0) printf("abi_check: all checks passed\n");
     return failures == 0 ? 0 : 1;

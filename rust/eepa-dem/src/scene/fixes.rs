@@ -645,7 +645,7 @@ fn primitive_wall<K: ContactKernel, T: WallTally<K>>(
             continue;
         }
         let to_centre = [-delta[0], -delta[1], -delta[2]];
-        let kin = eepa_law::native::wall_kinematics(to_centre, -gap, p.radius[i], p.v[i], [0.0; 3], p.omega[i]);
+        let kin = eepa_law::contact::wall_kinematics(to_centre, -gap, p.radius[i], p.v[i], [0.0; 3], p.omega[i]);
         let before = h.first().copied().unwrap_or(0.0);
         let c = kernel.wall(p.kind[i], &kin, p.radius[i], p.omega[i], p.mass[i], dt, h, update);
         tally.contact(kernel, i, p.kind[i], &kin, &c, before, h, p.radius[i], [0.0; 3], update);
@@ -726,7 +726,7 @@ fn mesh_wall<K: ContactKernel, T: WallTally<K>>(
         };
         let v_wall = mesh.velocity_at(tc.bary);
         let to_centre = [-tc.delta[0], -tc.delta[1], -tc.delta[2]];
-        let kin = eepa_law::native::wall_kinematics(to_centre, -tc.gap, p.radius[i], p.v[i], v_wall, p.omega[i]);
+        let kin = eepa_law::contact::wall_kinematics(to_centre, -tc.gap, p.radius[i], p.v[i], v_wall, p.omega[i]);
         let h = &mut contacts[i][slot].history[..stride];
         let before = h.first().copied().unwrap_or(0.0);
         let c = kernel.wall(p.kind[i], &kin, p.radius[i], p.omega[i], p.mass[i], dt, h, update);

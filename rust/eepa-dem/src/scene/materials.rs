@@ -4,7 +4,8 @@
 //! concrete normal model plus LIGGGHTS' tangential and rolling sub-models. The force loops are
 //! monomorphised over the resolved law (see `step::force`), so nothing is dispatched per contact.
 
-use eepa_law::native::{EdinburghStiffness, Hertz, HookeStiffness, SubModels, Tangent};
+use eepa_law::contact::SubModels;
+use eepa_law::native::{EdinburghStiffness, Hertz, HookeStiffness};
 use eepa_law::{FrictionLimit, Law, NormalParams, PairParams, RollingModel, Shape, TangentialModel};
 
 use super::parse::on_off;
@@ -38,7 +39,7 @@ impl NormalKind {
 #[derive(Clone, Debug, PartialEq)]
 pub struct GranSpec {
     pub normal: NormalKind,
-    pub tangential: Tangent,
+    pub tangential: TangentialModel,
     pub rolling: RollingModel,
     /// `tangential_damping` (default on for every model here).
     pub tangential_damping: bool,
@@ -76,12 +77,12 @@ impl GranSpec {
             }
         };
         i += 2;
-        let mut tangential = Tangent::Off;
+        let mut tangential = TangentialModel::Off;
         if word(i) == Some("tangential") {
             tangential = match word(i + 1) {
-                Some("history") => Tangent::History,
-                Some("no_history") => Tangent::NoHistory,
-                Some("off") => Tangent::Off,
+                Some("history") => TangentialModel::History,
+                Some("no_history") => TangentialModel::NoHistory,
+                Some("off") => TangentialModel::Off,
                 Some(other) => {
                     return Err(format!("tangential model '{other}' is not supported (supported: history, no_history, off)"))
                 }
@@ -383,7 +384,7 @@ impl ResolvedGran {
                         return Err(format!("{model_caller}: coefficientAdhesionStiffness must be >= 0"));
                     }
                 }
-                let shape = shape_of(dex, cex);
+                let shape = Shape::of(dex, cex);
                 (NormalLaws::Edinburgh { params: make(tj, values), shape }, 1)
             }
             NormalKind::Eepa => {
@@ -415,11 +416,7 @@ impl ResolvedGran {
                         tangential_stiffness_ratio: at(&ratio, p),
                         friction: 0.0,
                         rolling_friction: 0.0,
-                        tangential: match spec.tangential {
-                            Tangent::Off => TangentialModel::Off,
-                            Tangent::History => TangentialModel::History,
-                            Tangent::NoHistory => TangentialModel::NoHistory,
-                        },
+                        tangential: spec.tangential,
                         rolling: spec.rolling,
                         friction_limit: if spec.eepa_friction_limit { FrictionLimit::Eepa } else { FrictionLimit::Coulomb },
                         tangential_damping: spec.tangential_damping,
@@ -448,7 +445,7 @@ impl ResolvedGran {
             }
         };
 
-        let friction = if spec.tangential != Tangent::Off {
+        let friction = if spec.tangential != TangentialModel::Off {
             Some(props.per_type_pair("coefficientFriction", n, &format!("{caller}: tangential model"))?)
         } else {
             None
@@ -478,17 +475,6 @@ pub fn is_mixed_shape(shape: Shape) -> bool {
     matches!(shape, Shape::PowerChi { n, .. } if n.is_nan())
 }
 
-/// The exponent type of δ^n and δ^χ.
-pub fn shape_of(n: f64, chi: f64) -> Shape {
-    if n == 1.0 && chi == 1.0 {
-        Shape::Linear
-    } else if n == chi {
-        Shape::Power { n }
-    } else {
-        Shape::PowerChi { n, chi }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -503,7 +489,7 @@ mod tests {
         let (mut spec, used) = GranSpec::parse_models(&args).unwrap();
         assert_eq!(used, 6);
         spec.parse_settings(&args[used..]).unwrap();
-        assert_eq!((spec.tangential, spec.rolling, spec.fix_kc, spec.limit_force()), (Tangent::History, RollingModel::Cdt, true, false));
+        assert_eq!((spec.tangential, spec.rolling, spec.fix_kc, spec.limit_force()), (TangentialModel::History, RollingModel::Cdt, true, false));
     }
 
     #[test]

@@ -324,7 +324,7 @@ impl Input {
 }
 
 /// `edinburgh/stiffness` (fixKc on, n = 1) + `tangential history` + `rolling_friction cdt`
-/// (`cdt = true`) or none, as native.rs computes them for one contact, for two.
+/// (`cdt = true`) or none, as eepa-law computes them for one contact (native.rs, contact.rs), for two.
 #[inline(always)]
 pub fn edinburgh_history(p: &Params, b: &Input, dt: f64, cdt: bool) -> Output {
     // Kinematics (contact.rs: pair_kinematics, finish_kinematics).
@@ -344,7 +344,7 @@ pub fn edinburgh_history(p: &Params, b: &Input, dt: f64, cdt: bool) -> Output {
     let vt: V = std::array::from_fn(|c| vr[c] - vn * en[c]);
     let vtr = [vt[0] - (dz * wr[1] - dy * wr[2]), vt[1] - (dx * wr[2] - dz * wr[0]), vt[2] - (dy * wr[0] - dx * wr[1])];
 
-    // Normal force (native.rs: edinburgh_stiffness_damped with Linear exponents).
+    // Normal force (native.rs: edinburgh_stiffness with Linear exponents).
     let kn = p.k1;
     let k1 = kn;
     let k2 = kn * p.unloading_ratio;
@@ -416,8 +416,9 @@ pub fn edinburgh_history(p: &Params, b: &Input, dt: f64, cdt: bool) -> Output {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use eepa_law::native::{self, SubModels, Tangent};
-    use eepa_law::{pair_kinematics, Bodies, Linear, RollingModel};
+    use eepa_law::contact::{self, SubModels};
+    use eepa_law::native::EdinburghNormal;
+    use eepa_law::{pair_kinematics, Bodies, Linear, RollingModel, TangentialModel};
 
     /// A small deterministic generator (xorshift), so the test needs no dependency.
     struct Rng(u64);
@@ -481,7 +482,7 @@ mod tests {
                 omega_j,
             },
             sub: SubModels {
-                tangential: Tangent::History,
+                tangential: TangentialModel::History,
                 rolling: if cdt { RollingModel::Cdt } else { RollingModel::Off },
                 friction: rng.range(0.0, 1.0),
                 rolling_friction: rng.range(0.0, 1.0),
@@ -497,10 +498,9 @@ mod tests {
     fn scalar(c: &Case, dt: f64) -> ([Vec3; 3], [f64; 4], (eepa_law::Branch, bool)) {
         let kin = pair_kinematics(&c.bodies).expect("touching");
         let mut h = c.history;
-        let (normal, rest) = h.split_at_mut(1);
-        let n = native::edinburgh_stiffness_damped(Linear, &c.params, kin.overlap, kin.normal_velocity, c.constants[1], &mut normal[0]);
-        let f = native::finish_pair_with_radius(&c.sub, &n, &kin, &c.bodies, c.constants[2], dt, rest, true);
-        ([f.force_i, f.torque_i, f.torque_j], h, (n.branch, f.sliding))
+        let model = EdinburghNormal { params: &c.params, exponents: Linear };
+        let f = contact::pair(&model, &c.sub, &kin, &c.bodies, &c.constants, dt, &mut h, true);
+        ([f.force_i, f.torque_i, f.torque_j], h, (f.normal.branch, f.sliding))
     }
 
     #[test]

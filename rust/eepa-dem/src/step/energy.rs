@@ -54,8 +54,7 @@ use std::fs::File;
 use std::io::{BufWriter, Write};
 
 use eepa_law::energy::{hertz_energy, linear_energy, spring_energy, HystereticEnergy};
-use eepa_law::native::Tangent;
-use eepa_law::{pair_kinematics, Bodies, ContactForces, Kinematics, RollingModel, Vec3};
+use eepa_law::{pair_kinematics, Bodies, ContactForces, Kinematics, RollingModel, TangentialModel, Vec3};
 
 use crate::engine::Engine;
 use crate::scene::fixes::Gravity;
@@ -187,7 +186,7 @@ pub struct Layout {
 impl Layout {
     pub fn of(law: &ResolvedGran) -> Layout {
         let Some(sub) = law.sub.values.first() else { return Layout::default() };
-        let shear = (sub.tangential == Tangent::History).then_some(law.normal_history_len);
+        let shear = (sub.tangential == TangentialModel::History).then_some(law.normal_history_len);
         let after_shear = law.normal_history_len + if shear.is_some() { 3 } else { 0 };
         Layout { shear, rolling_spring: (sub.rolling == RollingModel::Epsd2).then_some(after_shear) }
     }
@@ -540,20 +539,7 @@ pub fn pair_forces<K: ContactEnergy>(
                     fc
                 }
                 // Coincident centres: the NaN force::contact reports; the finiteness check names them.
-                None => ContactForces {
-                    force_i: [f64::NAN; 3],
-                    torque_i: [f64::NAN; 3],
-                    torque_j: [f64::NAN; 3],
-                    normal: eepa_law::NormalForce {
-                        force: f64::NAN,
-                        elastic_force: f64::NAN,
-                        adhesion: 0.0,
-                        stiffness: f64::NAN,
-                        damping: f64::NAN,
-                        branch: eepa_law::Branch::Separated,
-                    },
-                    sliding: false,
-                },
+                None => ContactForces::NAN,
             };
             for d in 0..3 {
                 acc_f[i][d] += fc.force_i[d];

@@ -7,9 +7,9 @@
 //! The kernel is chosen once per evaluation by [`with_kernel`]; inside the loops nothing is
 //! dispatched per contact except the constant sub-model branches of the law.
 
-use eepa_law::native::{self, NativeNormal};
-use eepa_law::contact::{RollingKind, TangentialKind};
-use eepa_law::{pair_kinematics, with_shape, Bodies, ContactForces, Exponents, Kinematics, TangentialModel, Vec3};
+use eepa_law::contact::{self, RollingKind, SubModels, TangentialKind};
+use eepa_law::native::{EdinburghNormal, EdinburghStiffness, Hertz, HookeStiffness};
+use eepa_law::{pair_kinematics, with_shape, Bodies, ContactForces, EepaNormal, Exponents, Kinematics, NormalModel, TangentialModel, Vec3};
 use rayon::prelude::*;
 
 use crate::scene::materials::{NormalLaws, ResolvedGran, Table};
@@ -22,7 +22,7 @@ use crate::step::contacts::{PairContacts, PairOutput};
 pub const BLOCK_PAIRS: usize = 1024;
 
 /// Per-pair constants cached at a neighbour build (see [`ContactKernel::pair_constants`]).
-pub type PairConstants = [f64; 4];
+pub use eepa_law::PairConstants;
 
 /// One contact model, for particle pairs and for a sphere against a wall.
 pub trait ContactKernel: Sync {
@@ -61,8 +61,8 @@ pub trait ContactKernel: Sync {
 /// fixed as types ([`FixedSub`]), so that the compiler drops the other models' code.
 pub trait SubKinds: Copy + Sync {
     /// The (tangential, rolling) models fixed by the type, if any.
-    const FIXED: Option<(native::Tangent, eepa_law::RollingModel)> = None;
-    fn fix(s: native::SubModels) -> native::SubModels;
+    const FIXED: Option<(TangentialModel, eepa_law::RollingModel)> = None;
+    fn fix(s: SubModels) -> SubModels;
 }
 
 /// The sub-models as the table says.
@@ -71,7 +71,7 @@ pub struct AnySub;
 
 impl SubKinds for AnySub {
     #[inline(always)]
-    fn fix(s: native::SubModels) -> native::SubModels {
+    fn fix(s: SubModels) -> SubModels {
         s
     }
 }
@@ -81,18 +81,11 @@ impl SubKinds for AnySub {
 pub struct FixedSub<T, R>(std::marker::PhantomData<(T, R)>);
 
 impl<T: TangentialKind + Sync, R: RollingKind + Sync> SubKinds for FixedSub<T, R> {
-    const FIXED: Option<(native::Tangent, eepa_law::RollingModel)> = Some((
-        match T::MODEL {
-            TangentialModel::Off => native::Tangent::Off,
-            TangentialModel::History => native::Tangent::History,
-            TangentialModel::NoHistory => native::Tangent::NoHistory,
-        },
-        R::MODEL,
-    ));
+    const FIXED: Option<(TangentialModel, eepa_law::RollingModel)> = Some((T::MODEL, R::MODEL));
     #[inline(always)]
-    fn fix(s: native::SubModels) -> native::SubModels {
+    fn fix(s: SubModels) -> SubModels {
         match Self::FIXED {
-            Some((tangential, rolling)) => native::SubModels { tangential, rolling, ..s },
+            Some((tangential, rolling)) => SubModels { tangential, rolling, ..s },
             None => s,
         }
     }
@@ -101,27 +94,27 @@ impl<T: TangentialKind + Sync, R: RollingKind + Sync> SubKinds for FixedSub<T, R
 /// The sub-model table of a style, read through `S`.
 #[derive(Clone, Copy, Debug)]
 pub struct SubTable<'a, S> {
-    table: &'a Table<native::SubModels>,
+    table: &'a Table<SubModels>,
     kinds: std::marker::PhantomData<S>,
 }
 
 impl<'a, S: SubKinds> SubTable<'a, S> {
-    pub fn new(table: &'a Table<native::SubModels>) -> Self {
+    pub fn new(table: &'a Table<SubModels>) -> Self {
         SubTable { table, kinds: std::marker::PhantomData }
     }
     #[inline(always)]
-    pub fn get(&self, itype: u32, jtype: u32) -> native::SubModels {
+    pub fn get(&self, itype: u32, jtype: u32) -> SubModels {
         S::fix(*self.table.get(itype, jtype))
     }
     #[inline(always)]
-    pub fn get_wall(&self, itype: u32) -> native::SubModels {
+    pub fn get_wall(&self, itype: u32) -> SubModels {
         S::fix(*self.table.get_wall(itype))
     }
 }
 
 /// The (tangential, rolling) models shared by every entry of a sub-model table, if they are
 /// shared (a pair style's always are: LIGGGHTS has one per style).
-pub fn uniform_subs(table: &Table<native::SubModels>) -> Option<(native::Tangent, eepa_law::RollingModel)> {
+pub fn uniform_subs(table: &Table<SubModels>) -> Option<(TangentialModel, eepa_law::RollingModel)> {
     let first = table.values.first()?;
     table
         .values
@@ -132,7 +125,7 @@ pub fn uniform_subs(table: &Table<native::SubModels>) -> Option<(native::Tangent
 
 /// `edinburgh/stiffness` (fixKc on) with LIGGGHTS' sub-models.
 pub struct Edinburgh<'a, E, S> {
-    pub params: &'a Table<native::EdinburghStiffness>,
+    pub params: &'a Table<EdinburghStiffness>,
     pub sub: SubTable<'a, S>,
     pub exponents: E,
     pub wall: bool,
@@ -141,7 +134,7 @@ pub struct Edinburgh<'a, E, S> {
 impl<E: Exponents + Sync, S: SubKinds> ContactKernel for Edinburgh<'_, E, S> {
     #[inline(always)]
     fn batched(&self) -> bool {
-        E::LINEAR && matches!(S::FIXED, Some((native::Tangent::History, eepa_law::RollingModel::Cdt | eepa_law::RollingModel::Off)))
+        E::LINEAR && matches!(S::FIXED, Some((TangentialModel::History, eepa_law::RollingModel::Cdt | eepa_law::RollingModel::Off)))
     }
     #[inline(always)]
     fn batch_params(&self, it: [u32; 2], jt: [u32; 2]) -> Option<(batch::Params, bool)> {
@@ -154,63 +147,55 @@ impl<E: Exponents + Sync, S: SubKinds> ContactKernel for Edinburgh<'_, E, S> {
         Some((batch::Params::new(p, [s0.friction, s1.friction], [s0.rolling_friction, s1.rolling_friction]), cdt))
     }
     fn pair_constants(&self, it: u32, jt: u32, mi: f64, mj: f64, ri: f64, rj: f64) -> PairConstants {
-        let meff = mi * mj / (mi + mj);
-        [meff, self.params.get(it, jt).damping(meff), ri * rj / (ri + rj), 0.0]
+        EdinburghNormal { params: self.params.get(it, jt), exponents: self.exponents }.pair_constants(mi * mj / (mi + mj), ri * rj / (ri + rj))
     }
     #[inline(always)]
     fn pair(&self, it: u32, jt: u32, kin: &Kinematics, b: &Bodies, c: PairConstants, dt: f64, h: &mut [f64], update: bool) -> ContactForces {
-        let (normal_history, rest) = h.split_at_mut(1);
-        let n = native::edinburgh_stiffness_damped(self.exponents, self.params.get(it, jt), kin.overlap, kin.normal_velocity, c[1], &mut normal_history[0]);
-        native::finish_pair_with_radius(&self.sub.get(it, jt), &n, kin, b, c[2], dt, rest, update)
+        let model = EdinburghNormal { params: self.params.get(it, jt), exponents: self.exponents };
+        contact::pair(&model, &self.sub.get(it, jt), kin, b, &c, dt, h, update)
     }
     #[inline(always)]
     fn wall(&self, it: u32, kin: &Kinematics, radius: f64, omega: Vec3, mass: f64, dt: f64, h: &mut [f64], update: bool) -> ContactForces {
-        let (normal_history, rest) = h.split_at_mut(1);
-        let n = native::edinburgh_stiffness(self.exponents, self.params.get_wall(it), kin.overlap, kin.normal_velocity, mass, &mut normal_history[0]);
-        native::finish_wall(&self.sub.get_wall(it), &n, kin, radius, omega, dt, rest, update)
+        let model = EdinburghNormal { params: self.params.get_wall(it), exponents: self.exponents };
+        contact::wall(&model, &self.sub.get_wall(it), kin, radius, omega, mass, dt, h, update)
     }
 }
 
 /// `hooke/stiffness`.
 pub struct Hooke<'a, S> {
-    pub params: &'a Table<native::HookeStiffness>,
+    pub params: &'a Table<HookeStiffness>,
     pub sub: SubTable<'a, S>,
 }
 
 impl<S: SubKinds> ContactKernel for Hooke<'_, S> {
     #[inline(always)]
     fn pair(&self, it: u32, jt: u32, kin: &Kinematics, b: &Bodies, c: PairConstants, dt: f64, h: &mut [f64], update: bool) -> ContactForces {
-        let n = native::hooke_stiffness(self.params.get(it, jt), kin.overlap, kin.normal_velocity, c[0]);
-        native::finish_pair_with_radius(&self.sub.get(it, jt), &n, kin, b, c[2], dt, h, update)
+        contact::pair(self.params.get(it, jt), &self.sub.get(it, jt), kin, b, &c, dt, h, update)
     }
     #[inline(always)]
     fn wall(&self, it: u32, kin: &Kinematics, radius: f64, omega: Vec3, mass: f64, dt: f64, h: &mut [f64], update: bool) -> ContactForces {
-        let n = native::hooke_stiffness(self.params.get_wall(it), kin.overlap, kin.normal_velocity, mass);
-        native::finish_wall(&self.sub.get_wall(it), &n, kin, radius, omega, dt, h, update)
+        contact::wall(self.params.get_wall(it), &self.sub.get_wall(it), kin, radius, omega, mass, dt, h, update)
     }
 }
 
 /// `hertz`.
 pub struct HertzKernel<'a, S> {
-    pub params: &'a Table<native::Hertz>,
+    pub params: &'a Table<Hertz>,
     pub sub: SubTable<'a, S>,
 }
 
 impl<S: SubKinds> ContactKernel for HertzKernel<'_, S> {
     #[inline(always)]
-    fn pair_constants(&self, _it: u32, _jt: u32, mi: f64, mj: f64, ri: f64, rj: f64) -> PairConstants {
-        let reff = ri * rj / (ri + rj);
-        [mi * mj / (mi + mj), reff, reff, 0.0]
+    fn pair_constants(&self, it: u32, jt: u32, mi: f64, mj: f64, ri: f64, rj: f64) -> PairConstants {
+        self.params.get(it, jt).pair_constants(mi * mj / (mi + mj), ri * rj / (ri + rj))
     }
     #[inline(always)]
     fn pair(&self, it: u32, jt: u32, kin: &Kinematics, b: &Bodies, c: PairConstants, dt: f64, h: &mut [f64], update: bool) -> ContactForces {
-        let n = native::hertz(self.params.get(it, jt), c[1], kin.overlap, kin.normal_velocity, c[0]);
-        native::finish_pair_with_radius(&self.sub.get(it, jt), &n, kin, b, c[2], dt, h, update)
+        contact::pair(self.params.get(it, jt), &self.sub.get(it, jt), kin, b, &c, dt, h, update)
     }
     #[inline(always)]
     fn wall(&self, it: u32, kin: &Kinematics, radius: f64, omega: Vec3, mass: f64, dt: f64, h: &mut [f64], update: bool) -> ContactForces {
-        let n = native::hertz(self.params.get_wall(it), radius, kin.overlap, kin.normal_velocity, mass);
-        native::finish_wall(&self.sub.get_wall(it), &n, kin, radius, omega, dt, h, update)
+        contact::wall(self.params.get_wall(it), &self.sub.get_wall(it), kin, radius, omega, mass, dt, h, update)
     }
 }
 
@@ -219,65 +204,21 @@ pub struct Eepa<'a, E, S> {
     pub laws: &'a Table<eepa_law::Law>,
     pub sub: SubTable<'a, S>,
     pub exponents: E,
-    pub tangential_damping: bool,
-    pub eepa_friction_limit: bool,
-}
-
-impl<E: Exponents + Sync, S: SubKinds> Eepa<'_, E, S> {
-    #[inline(always)]
-    fn normal(&self, law: &eepa_law::Law, kin: &Kinematics, meff: f64, max_overlap: &mut f64) -> NativeNormal {
-        let n = eepa_law::normal_force(self.exponents, &law.normal, kin.overlap, kin.normal_velocity, meff, max_overlap);
-        NativeNormal::from_eepa(self.exponents, law, &n, kin.overlap, meff, self.tangential_damping, self.eepa_friction_limit)
-    }
-
-    /// [`Eepa::normal`] for n = χ = 1 with the pair's damping coefficients γn (`c[1]`) and γt
-    /// (`c[3]`) cached: the stiffnesses they come from are constant, so the same expression
-    /// gives the same bits once per neighbour build instead of twice per contact and step.
-    #[inline(always)]
-    fn normal_linear(&self, law: &eepa_law::Law, kin: &Kinematics, c: PairConstants, max_overlap: &mut f64) -> NativeNormal {
-        let hys = eepa_law::hysteresis(self.exponents, &law.normal, kin.overlap, max_overlap);
-        if hys.branch == eepa_law::Branch::Separated {
-            return self.normal(law, kin, c[0], max_overlap);
-        }
-        let n = eepa_law::NormalForce {
-            force: -c[1] * kin.normal_velocity + hys.force + law.normal.f0,
-            elastic_force: hys.force + law.normal.f0,
-            adhesion: hys.adhesion,
-            stiffness: law.normal.k1,
-            damping: c[1],
-            branch: hys.branch,
-        };
-        NativeNormal::from_eepa_damped(self.exponents, law, &n, kin.overlap, self.eepa_friction_limit, if self.tangential_damping { c[3] } else { 0.0 })
-    }
 }
 
 impl<E: Exponents + Sync, S: SubKinds> ContactKernel for Eepa<'_, E, S> {
     fn pair_constants(&self, it: u32, jt: u32, mi: f64, mj: f64, ri: f64, rj: f64) -> PairConstants {
-        let meff = mi * mj / (mi + mj);
-        let law = self.laws.get(it, jt);
-        let kt = law.params.tangential_stiffness_ratio * law.normal.k1;
-        [
-            meff,
-            eepa_law::normal::damping_coefficient(&law.normal, meff, law.normal.k1),
-            ri * rj / (ri + rj),
-            eepa_law::normal::damping_coefficient(&law.normal, meff, kt),
-        ]
+        EepaNormal { law: self.laws.get(it, jt), exponents: self.exponents }.pair_constants(mi * mj / (mi + mj), ri * rj / (ri + rj))
     }
     #[inline(always)]
     fn pair(&self, it: u32, jt: u32, kin: &Kinematics, b: &Bodies, c: PairConstants, dt: f64, h: &mut [f64], update: bool) -> ContactForces {
-        let (normal_history, rest) = h.split_at_mut(1);
-        let n = if E::LINEAR {
-            self.normal_linear(self.laws.get(it, jt), kin, c, &mut normal_history[0])
-        } else {
-            self.normal(self.laws.get(it, jt), kin, c[0], &mut normal_history[0])
-        };
-        native::finish_pair_with_radius(&self.sub.get(it, jt), &n, kin, b, c[2], dt, rest, update)
+        let model = EepaNormal { law: self.laws.get(it, jt), exponents: self.exponents };
+        contact::pair(&model, &self.sub.get(it, jt), kin, b, &c, dt, h, update)
     }
     #[inline(always)]
     fn wall(&self, it: u32, kin: &Kinematics, radius: f64, omega: Vec3, mass: f64, dt: f64, h: &mut [f64], update: bool) -> ContactForces {
-        let (normal_history, rest) = h.split_at_mut(1);
-        let n = self.normal(self.laws.get_wall(it), kin, mass, &mut normal_history[0]);
-        native::finish_wall(&self.sub.get_wall(it), &n, kin, radius, omega, dt, rest, update)
+        let model = EepaNormal { law: self.laws.get_wall(it), exponents: self.exponents };
+        contact::wall(&model, &self.sub.get_wall(it), kin, radius, omega, mass, dt, h, update)
     }
 }
 
@@ -286,32 +227,16 @@ impl<E: Exponents + Sync, S: SubKinds> ContactKernel for Eepa<'_, E, S> {
 pub struct EepaMixed<'a, S> {
     pub laws: &'a Table<eepa_law::Law>,
     pub sub: SubTable<'a, S>,
-    pub tangential_damping: bool,
-    pub eepa_friction_limit: bool,
 }
 
 impl<S: SubKinds> ContactKernel for EepaMixed<'_, S> {
     fn pair(&self, it: u32, jt: u32, kin: &Kinematics, b: &Bodies, c: PairConstants, dt: f64, h: &mut [f64], update: bool) -> ContactForces {
         let law = self.laws.get(it, jt);
-        with_shape!(law.normal.shape, e => Eepa {
-            laws: self.laws,
-            sub: self.sub,
-            exponents: e,
-            tangential_damping: self.tangential_damping,
-            eepa_friction_limit: self.eepa_friction_limit,
-        }
-        .pair(it, jt, kin, b, c, dt, h, update))
+        with_shape!(law.normal.shape, e => contact::pair(&EepaNormal { law, exponents: e }, &self.sub.get(it, jt), kin, b, &c, dt, h, update))
     }
     fn wall(&self, it: u32, kin: &Kinematics, radius: f64, omega: Vec3, mass: f64, dt: f64, h: &mut [f64], update: bool) -> ContactForces {
         let law = self.laws.get_wall(it);
-        with_shape!(law.normal.shape, e => Eepa {
-            laws: self.laws,
-            sub: self.sub,
-            exponents: e,
-            tangential_damping: self.tangential_damping,
-            eepa_friction_limit: self.eepa_friction_limit,
-        }
-        .wall(it, kin, radius, omega, mass, dt, h, update))
+        with_shape!(law.normal.shape, e => contact::wall(&EepaNormal { law, exponents: e }, &self.sub.get_wall(it), kin, radius, omega, mass, dt, h, update))
     }
 }
 
@@ -331,10 +256,10 @@ macro_rules! with_kernel {
         use eepa_law::RollingModel;
         let resolved: &$crate::scene::materials::ResolvedGran = $resolved;
         match $crate::step::force::uniform_subs(&resolved.sub) {
-            Some((eepa_law::native::Tangent::History, RollingModel::Cdt)) => $crate::with_kernel!(@subs FixedSub<TangentialHistory, RollingCdt>, resolved, $k => $body),
-            Some((eepa_law::native::Tangent::History, RollingModel::Edem)) => $crate::with_kernel!(@subs FixedSub<TangentialHistory, RollingEdem>, resolved, $k => $body),
-            Some((eepa_law::native::Tangent::History, RollingModel::Off)) => $crate::with_kernel!(@subs FixedSub<TangentialHistory, RollingOff>, resolved, $k => $body),
-            Some((eepa_law::native::Tangent::History, RollingModel::Epsd2)) => $crate::with_kernel!(@subs FixedSub<TangentialHistory, RollingEpsd2>, resolved, $k => $body),
+            Some((eepa_law::TangentialModel::History, RollingModel::Cdt)) => $crate::with_kernel!(@subs FixedSub<TangentialHistory, RollingCdt>, resolved, $k => $body),
+            Some((eepa_law::TangentialModel::History, RollingModel::Edem)) => $crate::with_kernel!(@subs FixedSub<TangentialHistory, RollingEdem>, resolved, $k => $body),
+            Some((eepa_law::TangentialModel::History, RollingModel::Off)) => $crate::with_kernel!(@subs FixedSub<TangentialHistory, RollingOff>, resolved, $k => $body),
+            Some((eepa_law::TangentialModel::History, RollingModel::Epsd2)) => $crate::with_kernel!(@subs FixedSub<TangentialHistory, RollingEpsd2>, resolved, $k => $body),
             _ => $crate::with_kernel!(@subs $crate::step::force::AnySub, resolved, $k => $body),
         }
     }};
@@ -356,24 +281,13 @@ macro_rules! with_kernel {
                 let $k = $crate::step::force::HertzKernel { params, sub };
                 $body
             }
-            $crate::scene::materials::NormalLaws::Eepa { laws, shape, tangential_damping, eepa_friction_limit } => {
+            $crate::scene::materials::NormalLaws::Eepa { laws, shape, .. } => {
                 if $crate::scene::materials::is_mixed_shape(*shape) {
-                    let $k = $crate::step::force::EepaMixed {
-                        laws,
-                        sub,
-                        tangential_damping: *tangential_damping,
-                        eepa_friction_limit: *eepa_friction_limit,
-                    };
+                    let $k = $crate::step::force::EepaMixed { laws, sub };
                     $body
                 } else {
                     eepa_law::with_shape!(*shape, e => {
-                        let $k = $crate::step::force::Eepa {
-                            laws,
-                            sub,
-                            exponents: e,
-                            tangential_damping: *tangential_damping,
-                            eepa_friction_limit: *eepa_friction_limit,
-                        };
+                        let $k = $crate::step::force::Eepa { laws, sub, exponents: e };
                         $body
                     })
                 }
@@ -458,20 +372,7 @@ fn contact<K: ContactKernel>(kernel: &K, p: &ParticleView, pair: [u32; 2], const
         Some(kin) => kernel.pair(p.kind[i], p.kind[j], &kin, &bodies, constants, dt, history, update),
         // Coincident centres: LIGGGHTS divides by r = 0. Report it as the NaN it is; the
         // step's finiteness check names the particles.
-        None => ContactForces {
-            force_i: [f64::NAN; 3],
-            torque_i: [f64::NAN; 3],
-            torque_j: [f64::NAN; 3],
-            normal: eepa_law::NormalForce {
-                force: f64::NAN,
-                elastic_force: f64::NAN,
-                adhesion: 0.0,
-                stiffness: f64::NAN,
-                damping: f64::NAN,
-                branch: eepa_law::Branch::Separated,
-            },
-            sliding: false,
-        },
+        None => ContactForces::NAN,
     }
 }
 
