@@ -230,6 +230,11 @@ pub struct EepaMixed<'a, S> {
 }
 
 impl<S: SubKinds> ContactKernel for EepaMixed<'_, S> {
+    // Each pair's own constants: a linear pair (n = χ = 1) reads its cached γn and γt.
+    fn pair_constants(&self, it: u32, jt: u32, mi: f64, mj: f64, ri: f64, rj: f64) -> PairConstants {
+        let law = self.laws.get(it, jt);
+        with_shape!(law.normal.shape, e => EepaNormal { law, exponents: e }.pair_constants(mi * mj / (mi + mj), ri * rj / (ri + rj)))
+    }
     fn pair(&self, it: u32, jt: u32, kin: &Kinematics, b: &Bodies, c: PairConstants, dt: f64, h: &mut [f64], update: bool) -> ContactForces {
         let law = self.laws.get(it, jt);
         with_shape!(law.normal.shape, e => contact::pair(&EepaNormal { law, exponents: e }, &self.sub.get(it, jt), kin, b, &c, dt, h, update))
@@ -536,4 +541,43 @@ pub fn pair_forces<K: ContactKernel>(kernel: &K, p: ParticleView, contacts: &mut
 /// The normal-law table of a resolved style, for time-step estimates.
 pub fn normal_laws(law: &ResolvedGran) -> &NormalLaws {
     &law.normal
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use eepa_law::{Linear, NormalParams, PairParams};
+
+    /// A table whose type pairs have different exponents runs through [`EepaMixed`]: its
+    /// linear pairs must keep the damping of their restitution, as in a uniform table.
+    #[test]
+    fn mixed_exponent_tables_keep_the_damping_of_their_linear_pairs() {
+        let damped = |n: f64| {
+            let normal = NormalParams { restitution: 0.5, overlap_exponent: n, ..Default::default() };
+            PairParams { normal, ..Default::default() }.validate().unwrap()
+        };
+        let (linear, power) = (damped(1.0), damped(1.5));
+        let laws = Table { n: 2, values: vec![linear, power, power, power] };
+        let sub = Table { n: 2, values: vec![linear.sub_models(); 4] };
+        let mixed = EepaMixed { laws: &laws, sub: SubTable::<AnySub>::new(&sub) };
+        let uniform = Eepa { laws: &laws, sub: SubTable::<AnySub>::new(&sub), exponents: Linear };
+        let (m, r) = (2.3e-6, 5e-4);
+        let constants = mixed.pair_constants(1, 1, m, m, r, r);
+        assert_eq!(constants, uniform.pair_constants(1, 1, m, m, r, r));
+        let bodies = Bodies {
+            delta: [0.0, 0.0, 2.0 * r - 1e-5],
+            radius_i: r,
+            radius_j: r,
+            velocity_i: [0.0, 0.0, -0.1],
+            velocity_j: [0.0; 3],
+            omega_i: [0.0; 3],
+            omega_j: [0.0; 3],
+        };
+        let kin = pair_kinematics(&bodies).unwrap();
+        let (mut h_mixed, mut h_uniform) = ([0.0; 4], [0.0; 4]);
+        let a = mixed.pair(1, 1, &kin, &bodies, constants, 1e-6, &mut h_mixed, true);
+        let b = uniform.pair(1, 1, &kin, &bodies, constants, 1e-6, &mut h_uniform, true);
+        assert_eq!(a, b);
+        assert!(a.normal.damping > 0.0, "e = 0.5 damps: {:?}", a.normal);
+    }
 }
