@@ -5,8 +5,8 @@
 //! monomorphised over the resolved law (see `step::force`), so nothing is dispatched per contact.
 
 use eepa_law::contact::SubModels;
-use eepa_law::native::{EdinburghStiffness, Hertz, HookeStiffness};
-use eepa_law::{FrictionLimit, Law, NormalParams, PairParams, RollingModel, Shape, TangentialModel};
+use eepa_law::native::{EdinburghNormal, EdinburghStiffness, Hertz, HookeStiffness};
+use eepa_law::{FrictionLimit, HistoryValue, Law, Layout, Linear, NormalModel, NormalParams, PairParams, RollingModel, Shape, TangentialModel};
 
 use super::parse::on_off;
 use super::properties::Properties;
@@ -31,6 +31,16 @@ impl NormalKind {
             NormalKind::EdinburghStiffness => "edinburgh/stiffness",
             NormalKind::HookeStiffness => "hooke/stiffness",
             NormalKind::Hertz => "hertz",
+        }
+    }
+
+    /// The model's history doubles, as the law declares them (the exponents do not change it).
+    pub fn history(self) -> &'static [HistoryValue] {
+        match self {
+            NormalKind::Eepa => eepa_law::normal::EEPA_HISTORY,
+            NormalKind::EdinburghStiffness => <EdinburghNormal<Linear> as NormalModel>::HISTORY,
+            NormalKind::HookeStiffness => HookeStiffness::HISTORY,
+            NormalKind::Hertz => Hertz::HISTORY,
         }
     }
 }
@@ -223,6 +233,8 @@ pub struct ResolvedGran {
     pub spec: GranSpec,
     pub normal: NormalLaws,
     pub sub: Table<SubModels>,
+    /// What each double of a contact's history holds, as the models declare it.
+    pub layout: Layout,
     /// Doubles of history per contact: the normal model's, then the sub-models'.
     pub history_len: usize,
     /// Doubles of that history the normal model owns (they come first).
@@ -231,15 +243,12 @@ pub struct ResolvedGran {
 
 impl ResolvedGran {
     /// For each history double, whether LIGGGHTS negates it when a pair's i/j orientation
-    /// flips at a rebuild (the newtonflag of `add_history_value`): the shear spring and the
-    /// epsd2 torque, as physics wants, but also edinburgh's maximum overlap, which the model
-    /// registers with flag 1 (normal_model_edinburgh_stiffness.h); the eepa shim registers
-    /// its maximum overlap with flag 0.
+    /// flips at a rebuild (the newtonflag of `add_history_value`), as each model declares it:
+    /// the shear spring and the epsd2 torque, as physics wants, but also edinburgh's maximum
+    /// overlap, which LIGGGHTS registers with flag 1; the eepa shim registers its maximum
+    /// overlap with flag 0.
     pub fn flip_on_swap(&self) -> Vec<bool> {
-        let normal_flips = matches!(self.normal, NormalLaws::Edinburgh { .. });
-        let mut flags = vec![normal_flips; self.normal_history_len];
-        flags.resize(self.history_len, true);
-        flags
+        self.layout.iter().map(|value| value.flips_on_swap).collect()
     }
 }
 
@@ -290,7 +299,7 @@ impl ResolvedGran {
             Ok(e)
         };
 
-        let (normal, normal_history_len) = match spec.normal {
+        let normal = match spec.normal {
             NormalKind::Hertz => {
                 let youngs = props.per_type("youngsModulus", n, &model_caller)?;
                 let poisson = props.per_type("poissonsRatio", n, &model_caller)?;
@@ -322,7 +331,7 @@ impl ResolvedGran {
                         )
                     })
                     .collect();
-                (NormalLaws::Hertz(make(tj, values)), 0)
+                NormalLaws::Hertz(make(tj, values))
             }
             NormalKind::HookeStiffness => {
                 let kn = props.per_type_pair("kn", n, &model_caller)?;
@@ -343,7 +352,7 @@ impl ResolvedGran {
                         limit_force: spec.limit_force(),
                     })
                     .collect();
-                (NormalLaws::Hooke(make(tj, values)), 0)
+                NormalLaws::Hooke(make(tj, values))
             }
             NormalKind::EdinburghStiffness => {
                 // LIGGGHTS connects all of these even with fixKc on.
@@ -385,7 +394,7 @@ impl ResolvedGran {
                     }
                 }
                 let shape = Shape::of(dex, cex);
-                (NormalLaws::Edinburgh { params: make(tj, values), shape }, 1)
+                NormalLaws::Edinburgh { params: make(tj, values), shape }
             }
             NormalKind::Eepa => {
                 let get = |name: &str| props.per_type_pair(name, n, &model_caller);
@@ -433,15 +442,12 @@ impl ResolvedGran {
                 } else {
                     Shape::PowerChi { n: f64::NAN, chi: f64::NAN }
                 };
-                (
-                    NormalLaws::Eepa {
-                        laws: make(tj, laws),
-                        shape,
-                        tangential_damping: spec.tangential_damping,
-                        eepa_friction_limit: spec.eepa_friction_limit,
-                    },
-                    1,
-                )
+                NormalLaws::Eepa {
+                    laws: make(tj, laws),
+                    shape,
+                    tangential_damping: spec.tangential_damping,
+                    eepa_friction_limit: spec.eepa_friction_limit,
+                }
             }
         };
 
@@ -465,8 +471,9 @@ impl ResolvedGran {
             })
             .collect();
         let sub = make(tj, sub_values);
-        let history_len = normal_history_len + sub.values[0].history_len();
-        Ok(ResolvedGran { spec: spec.clone(), normal, sub, history_len, normal_history_len })
+        let layout = Layout::new(spec.normal.history(), spec.tangential, spec.rolling);
+        let (history_len, normal_history_len) = (layout.len(), layout.normal_len());
+        Ok(ResolvedGran { spec: spec.clone(), normal, sub, layout, history_len, normal_history_len })
     }
 }
 
@@ -517,5 +524,18 @@ mod tests {
         let args = words("model edinburgh/stiffness tangential history");
         let (mut spec, used) = GranSpec::parse_models(&args).unwrap();
         assert!(spec.parse_settings(&args[used..]).unwrap_err().contains("fixKc on"));
+    }
+
+    #[test]
+    fn history_flags_follow_the_models_declarations() {
+        let layout = |text: &str| {
+            let (spec, _) = GranSpec::parse_models(&words(text)).unwrap();
+            Layout::new(spec.normal.history(), spec.tangential, spec.rolling)
+        };
+        let flips = |l: Layout| l.iter().map(|v| v.flips_on_swap).collect::<Vec<_>>();
+        // LIGGGHTS registers edinburgh's deltaMax with newton flag 1, the shim eepa's with 0.
+        assert_eq!(flips(layout("model edinburgh/stiffness tangential history")), [true; 4]);
+        assert_eq!(flips(layout("model eepa tangential history rolling_friction epsd2")), [false, true, true, true, true, true, true]);
+        assert_eq!(layout("model hertz tangential no_history rolling_friction cdt").len(), 0);
     }
 }
