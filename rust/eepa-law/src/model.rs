@@ -25,7 +25,7 @@ use crate::params::{RollingModel, TangentialModel};
 /// One double of a contact's history.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct HistoryValue {
-    /// Name and unit, as the C ABI reports it ("max_overlap [m]").
+    /// Name and unit, as the C ABI reports it (`max_overlap [m]`).
     pub label: &'static CStr,
     /// Whether the value changes sign when the pair is seen from the other body (i and j
     /// swapped, as LIGGGHTS does after a neighbour rebuild or an exchange): LIGGGHTS' newton
