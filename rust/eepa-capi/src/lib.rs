@@ -42,6 +42,22 @@ const VERSION: &CStr = match CStr::from_bytes_with_nul(concat!("eepa ", env!("CA
 const _: () = assert!(EEPA_MAX_OVERLAP_FRACTION == timestep::MAX_OVERLAP_FRACTION);
 const _: () = assert!(EEPA_MAX_STEP_FRACTION == timestep::MAX_STEP_FRACTION);
 
+// What ABI 2 promises about its structs: a change of the header's structs that keeps
+// EEPA_ABI_VERSION fails to compile here (bump it, then update these sizes).
+const _: () = {
+    use std::mem::size_of;
+    assert!(EEPA_ABI_VERSION == 2);
+    assert!(size_of::<eepa_params>() == 96);
+    assert!(size_of::<eepa_prepared>() == 8 + 8 * EEPA_PREPARED_LAW_DOUBLES as usize);
+    assert!(size_of::<eepa_normal_input>() == 24);
+    assert!(size_of::<eepa_normal_output>() == 72);
+    assert!(size_of::<eepa_contact_input>() == 168);
+    assert!(size_of::<eepa_contact_output>() == 96);
+    assert!(size_of::<eepa_rolling_input>() == 136);
+    assert!(size_of::<eepa_rolling_output>() == 48);
+    assert!(size_of::<eepa_timestep_estimate>() == 16);
+};
+
 #[no_mangle]
 pub extern "C" fn eepa_abi_version() -> u32 {
     EEPA_ABI_VERSION
