@@ -4,8 +4,9 @@
 //! concrete normal model plus LIGGGHTS' tangential and rolling sub-models. The force loops are
 //! monomorphised over the resolved law (see `step::force`), so nothing is dispatched per contact.
 
-use eepa_law::native::{EdinburghStiffness, Hertz, HookeStiffness, SubModels, Tangent};
-use eepa_law::{FrictionLimit, Law, NormalParams, PairParams, RollingModel, Shape, TangentialModel};
+use eepa_law::contact::SubModels;
+use eepa_law::native::{EdinburghNormal, EdinburghStiffness, Hertz, HookeStiffness};
+use eepa_law::{FrictionLimit, HistoryValue, Law, Layout, Linear, NormalModel, NormalParams, PairParams, RollingModel, Shape, TangentialModel};
 
 use super::parse::on_off;
 use super::properties::Properties;
@@ -32,13 +33,23 @@ impl NormalKind {
             NormalKind::Hertz => "hertz",
         }
     }
+
+    /// The model's history doubles, as the law declares them (the exponents do not change it).
+    pub fn history(self) -> &'static [HistoryValue] {
+        match self {
+            NormalKind::Eepa => eepa_law::normal::EEPA_HISTORY,
+            NormalKind::EdinburghStiffness => <EdinburghNormal<Linear> as NormalModel>::HISTORY,
+            NormalKind::HookeStiffness => HookeStiffness::HISTORY,
+            NormalKind::Hertz => Hertz::HISTORY,
+        }
+    }
 }
 
 /// A parsed `model ... tangential ... rolling_friction ... [settings]` specification.
 #[derive(Clone, Debug, PartialEq)]
 pub struct GranSpec {
     pub normal: NormalKind,
-    pub tangential: Tangent,
+    pub tangential: TangentialModel,
     pub rolling: RollingModel,
     /// `tangential_damping` (default on for every model here).
     pub tangential_damping: bool,
@@ -76,12 +87,12 @@ impl GranSpec {
             }
         };
         i += 2;
-        let mut tangential = Tangent::Off;
+        let mut tangential = TangentialModel::Off;
         if word(i) == Some("tangential") {
             tangential = match word(i + 1) {
-                Some("history") => Tangent::History,
-                Some("no_history") => Tangent::NoHistory,
-                Some("off") => Tangent::Off,
+                Some("history") => TangentialModel::History,
+                Some("no_history") => TangentialModel::NoHistory,
+                Some("off") => TangentialModel::Off,
                 Some(other) => {
                     return Err(format!("tangential model '{other}' is not supported (supported: history, no_history, off)"))
                 }
@@ -221,6 +232,8 @@ pub struct ResolvedGran {
     pub spec: GranSpec,
     pub normal: NormalLaws,
     pub sub: Table<SubModels>,
+    /// What each double of a contact's history holds, as the models declare it.
+    pub layout: Layout,
     /// Doubles of history per contact: the normal model's, then the sub-models'.
     pub history_len: usize,
     /// Doubles of that history the normal model owns (they come first).
@@ -229,15 +242,12 @@ pub struct ResolvedGran {
 
 impl ResolvedGran {
     /// For each history double, whether LIGGGHTS negates it when a pair's i/j orientation
-    /// flips at a rebuild (the newtonflag of `add_history_value`): the shear spring and the
-    /// epsd2 torque, as physics wants, but also edinburgh's maximum overlap, which the model
-    /// registers with flag 1 (normal_model_edinburgh_stiffness.h); the eepa shim registers
-    /// its maximum overlap with flag 0.
+    /// flips at a rebuild (the newtonflag of `add_history_value`), as each model declares it:
+    /// the shear spring and the epsd2 torque, as physics wants, but also edinburgh's maximum
+    /// overlap, which LIGGGHTS registers with flag 1; the eepa shim registers its maximum
+    /// overlap with flag 0.
     pub fn flip_on_swap(&self) -> Vec<bool> {
-        let normal_flips = matches!(self.normal, NormalLaws::Edinburgh { .. });
-        let mut flags = vec![normal_flips; self.normal_history_len];
-        flags.resize(self.history_len, true);
-        flags
+        self.layout.iter().map(|value| value.flips_on_swap).collect()
     }
 }
 
@@ -288,7 +298,7 @@ impl ResolvedGran {
             Ok(e)
         };
 
-        let (normal, normal_history_len) = match spec.normal {
+        let normal = match spec.normal {
             NormalKind::Hertz => {
                 let youngs = props.per_type("youngsModulus", n, &model_caller)?;
                 let poisson = props.per_type("poissonsRatio", n, &model_caller)?;
@@ -320,7 +330,7 @@ impl ResolvedGran {
                         )
                     })
                     .collect();
-                (NormalLaws::Hertz(make(tj, values)), 0)
+                NormalLaws::Hertz(make(tj, values))
             }
             NormalKind::HookeStiffness => {
                 let kn = props.per_type_pair("kn", n, &model_caller)?;
@@ -341,7 +351,7 @@ impl ResolvedGran {
                         limit_force: spec.limit_force(),
                     })
                     .collect();
-                (NormalLaws::Hooke(make(tj, values)), 0)
+                NormalLaws::Hooke(make(tj, values))
             }
             NormalKind::EdinburghStiffness => {
                 // LIGGGHTS connects all of these even with fixKc on.
@@ -382,8 +392,8 @@ impl ResolvedGran {
                         return Err(format!("{model_caller}: coefficientAdhesionStiffness must be >= 0"));
                     }
                 }
-                let shape = shape_of(dex, cex);
-                (NormalLaws::Edinburgh { params: make(tj, values), shape }, 1)
+                let shape = Shape::of(dex, cex);
+                NormalLaws::Edinburgh { params: make(tj, values), shape }
             }
             NormalKind::Eepa => {
                 let get = |name: &str| props.per_type_pair(name, n, &model_caller);
@@ -414,11 +424,7 @@ impl ResolvedGran {
                         tangential_stiffness_ratio: at(&ratio, p),
                         friction: 0.0,
                         rolling_friction: 0.0,
-                        tangential: match spec.tangential {
-                            Tangent::Off => TangentialModel::Off,
-                            Tangent::History => TangentialModel::History,
-                            Tangent::NoHistory => TangentialModel::NoHistory,
-                        },
+                        tangential: spec.tangential,
                         rolling: spec.rolling,
                         friction_limit: if spec.eepa_friction_limit { FrictionLimit::Eepa } else { FrictionLimit::Coulomb },
                         tangential_damping: spec.tangential_damping,
@@ -435,19 +441,16 @@ impl ResolvedGran {
                 } else {
                     Shape::PowerChi { n: f64::NAN, chi: f64::NAN }
                 };
-                (
-                    NormalLaws::Eepa {
-                        laws: make(tj, laws),
-                        shape,
-                        tangential_damping: spec.tangential_damping,
-                        eepa_friction_limit: spec.eepa_friction_limit,
-                    },
-                    1,
-                )
+                NormalLaws::Eepa {
+                    laws: make(tj, laws),
+                    shape,
+                    tangential_damping: spec.tangential_damping,
+                    eepa_friction_limit: spec.eepa_friction_limit,
+                }
             }
         };
 
-        let friction = if spec.tangential != Tangent::Off {
+        let friction = if spec.tangential != TangentialModel::Off {
             Some(props.per_type_pair("coefficientFriction", n, &format!("{caller}: tangential model"))?)
         } else {
             None
@@ -467,25 +470,15 @@ impl ResolvedGran {
             })
             .collect();
         let sub = make(tj, sub_values);
-        let history_len = normal_history_len + sub.values[0].history_len();
-        Ok(ResolvedGran { spec: spec.clone(), normal, sub, history_len, normal_history_len })
+        let layout = Layout::new(spec.normal.history(), spec.tangential, spec.rolling);
+        let (history_len, normal_history_len) = (layout.len(), layout.normal_len());
+        Ok(ResolvedGran { spec: spec.clone(), normal, sub, layout, history_len, normal_history_len })
     }
 }
 
 /// Whether an EEPA table's exponents differ between type pairs (marked with NaN exponents).
 pub fn is_mixed_shape(shape: Shape) -> bool {
     matches!(shape, Shape::PowerChi { n, .. } if n.is_nan())
-}
-
-/// The exponent type of δ^n and δ^χ.
-pub fn shape_of(n: f64, chi: f64) -> Shape {
-    if n == 1.0 && chi == 1.0 {
-        Shape::Linear
-    } else if n == chi {
-        Shape::Power { n }
-    } else {
-        Shape::PowerChi { n, chi }
-    }
 }
 
 #[cfg(test)]
@@ -502,7 +495,7 @@ mod tests {
         let (mut spec, used) = GranSpec::parse_models(&args).unwrap();
         assert_eq!(used, 6);
         spec.parse_settings(&args[used..]).unwrap();
-        assert_eq!((spec.tangential, spec.rolling, spec.fix_kc, spec.limit_force()), (Tangent::History, RollingModel::Cdt, true, false));
+        assert_eq!((spec.tangential, spec.rolling, spec.fix_kc, spec.limit_force()), (TangentialModel::History, RollingModel::Cdt, true, false));
     }
 
     #[test]
@@ -530,5 +523,18 @@ mod tests {
         let args = words("model edinburgh/stiffness tangential history");
         let (mut spec, used) = GranSpec::parse_models(&args).unwrap();
         assert!(spec.parse_settings(&args[used..]).unwrap_err().contains("fixKc on"));
+    }
+
+    #[test]
+    fn history_flags_follow_the_models_declarations() {
+        let layout = |text: &str| {
+            let (spec, _) = GranSpec::parse_models(&words(text)).unwrap();
+            Layout::new(spec.normal.history(), spec.tangential, spec.rolling)
+        };
+        let flips = |l: Layout| l.iter().map(|v| v.flips_on_swap).collect::<Vec<_>>();
+        // LIGGGHTS registers edinburgh's deltaMax with newton flag 1, the shim eepa's with 0.
+        assert_eq!(flips(layout("model edinburgh/stiffness tangential history")), [true; 4]);
+        assert_eq!(flips(layout("model eepa tangential history rolling_friction epsd2")), [false, true, true, true, true, true, true]);
+        assert_eq!(layout("model hertz tangential no_history rolling_friction cdt").len(), 0);
     }
 }

@@ -13,7 +13,7 @@ use eepa_law::Vec3;
 pub const BLOCK_PAIRS: usize = 1024;
 
 /// Per-pair constants cached at a neighbour build (`ContactKernel::pair_constants`).
-pub type PairConstants = [f64; 4];
+pub use eepa_law::PairConstants;
 
 /// What one overlapping pair produces: the force on i and both torques.
 #[derive(Clone, Copy, Debug, Default)]

@@ -54,8 +54,7 @@ use std::fs::File;
 use std::io::{BufWriter, Write};
 
 use eepa_law::energy::{hertz_energy, linear_energy, spring_energy, HystereticEnergy};
-use eepa_law::native::Tangent;
-use eepa_law::{ContactForces, Kinematics, RollingModel, Vec3};
+use eepa_law::{ContactForces, Kinematics, RollingModel, TangentialModel, Vec3};
 
 use crate::scene::materials::ResolvedGran;
 use crate::scene::particles::{Particles, INERTIA};
@@ -184,7 +183,7 @@ pub struct Layout {
 impl Layout {
     pub fn of(law: &ResolvedGran) -> Layout {
         let Some(sub) = law.sub.values.first() else { return Layout::default() };
-        let shear = (sub.tangential == Tangent::History).then_some(law.normal_history_len);
+        let shear = (sub.tangential == TangentialModel::History).then_some(law.normal_history_len);
         let after_shear = law.normal_history_len + if shear.is_some() { 3 } else { 0 };
         Layout { shear, rolling_spring: (sub.rolling == RollingModel::Epsd2).then_some(after_shear) }
     }
