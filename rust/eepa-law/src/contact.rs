@@ -165,13 +165,6 @@ pub struct SubModels {
     pub rolling_friction: f64,
 }
 
-impl SubModels {
-    /// Doubles of history the sub-models keep after the normal model's.
-    pub fn history_len(&self) -> usize {
-        self.tangential.history().len() + self.rolling.history().len()
-    }
-}
-
 /// The tangential force, bounded by μ |sidata.Fn|. `history` is the sub-models' share.
 #[inline(always)]
 fn tangential_force(sub: &SubModels, normal: &NormalContact, kin: &Kinematics, dt: f64, history: &mut [f64], update: bool) -> Tangential {

@@ -414,4 +414,50 @@ mod tests {
         assert_eq!(edinburgh.len(), 1);
         assert!(edinburgh[0].flips_on_swap, "LIGGGHTS' deltaMax is registered with newton flag 1");
     }
+
+    #[test]
+    fn edinburgh_declares_the_energies_and_stiffness_of_the_equivalent_eepa_law() {
+        // fixKc on with n = 1 is the paper's Eq. 2: k2 = ratio k1, kadh = ratio k1.
+        use crate::normal::EepaNormal;
+        use crate::params::{NormalParams, PairParams};
+        let p = EdinburghStiffness { log_restitution: 0.0, ..edinburgh() };
+        let edinburgh = EdinburghNormal { params: &p, exponents: Linear };
+        let normal = NormalParams { unloading_stiffness: 25e3, adhesion_stiffness: 600.0, ..Default::default() };
+        let law = PairParams { normal, ..Default::default() }.validate().unwrap();
+        let eepa = EepaNormal { law: &law, exponents: Linear };
+        assert_eq!(edinburgh.timestep_stiffness(1e-5), Some(25e3));
+        assert_eq!(eepa.timestep_stiffness(1e-5), Some(25e3));
+        // Virgin loading past the maximum, then unloading onto the adhesive branch.
+        for (overlap, before) in [(1.2e-5, 1e-5), (4e-6, 1e-5)] {
+            let (mut a, mut b) = ([before], [before]);
+            let na = edinburgh.normal(overlap, 0.0, &edinburgh.pair_constants(1e-6, 2.5e-4), &mut a);
+            let nb = eepa.normal(overlap, 0.0, &eepa.pair_constants(1e-6, 2.5e-4), &mut b);
+            assert_eq!((na.force, na.branch, a), (nb.force, nb.branch, b));
+            let (ea, eb) = (edinburgh.energy(overlap, &[before], &a, &na), eepa.energy(overlap, &[before], &b, &nb));
+            assert_eq!(ea, eb);
+            assert!(ea.plastic > 0.0 && ea.stored > 0.0, "{ea:?}");
+        }
+    }
+
+    #[test]
+    fn spring_models_declare_their_closed_form_energies() {
+        let hooke = HookeStiffness {
+            kn: 1e3,
+            kt: 500.0,
+            gamman: 0.0,
+            gammat: 0.0,
+            absolute_damping: true,
+            tangential_damping: true,
+            limit_force: false,
+        };
+        let n = hooke.normal(1e-5, 0.0, &hooke.pair_constants(1e-6, 2.5e-4), &mut []);
+        assert_eq!(hooke.energy(1e-5, &[], &[], &n), NormalEnergy { stored: 0.5 * 1e3 * 1e-10, plastic: 0.0 });
+        assert_eq!(hooke.timestep_stiffness(1e-5), Some(1e3));
+        let wall = paper_wall();
+        let n = wall.normal(1e-6, 0.0, &wall.pair_constants(1e-6, 5e-4), &mut []);
+        // ∫ F dδ of F = c δ^1.5 (c = 4/3 Y* sqrt(R)) is 0.4 c δ^2.5 = 0.4 F δ.
+        let stored = wall.energy(1e-6, &[], &[], &n).stored;
+        assert!((stored - 0.4 * n.force * 1e-6).abs() < 1e-12 * stored);
+        assert_eq!(wall.timestep_stiffness(1e-6), None);
+    }
 }

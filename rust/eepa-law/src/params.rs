@@ -376,6 +376,11 @@ mod tests {
         let layout = p.validate().unwrap().layout();
         assert_eq!(layout.len(), 7);
         assert_eq!((layout.shear(), layout.rolling_spring()), (Some(1), Some(4)));
+        // δmax keeps its sign seen from the other body; the shear and the spring torque flip.
+        let flips: Vec<bool> = layout.iter().map(|v| v.flips_on_swap).collect();
+        assert_eq!(flips, [false, true, true, true, true, true, true]);
+        assert_eq!(layout.get(4).map(|v| v.name()), Some("rolling_torque_x [N m]"));
+        assert_eq!(layout.get(7), None);
         p.tangential = TangentialModel::Off;
         let layout = p.validate().unwrap().layout();
         assert_eq!(layout.len(), 4);

@@ -254,4 +254,40 @@ mod tests {
         assert!((norm(spring) - limit).abs() < 1e-18);
         assert_eq!(r.torque_i[0], -spring[0]);
     }
+
+    #[test]
+    fn the_wall_dispatch_takes_liggghts_wall_form_of_cdt() {
+        let input = RollingInput {
+            en: [0.0, 0.0, 1.0],
+            spin: [3.0, -1.0, 0.5],
+            overlap: 1e-5,
+            normal_force: 1e-2,
+            normal_stiffness: 1e3,
+            tangential_stiffness: 1e3,
+            effective_radius: 5e-4,
+            radius_i: 5e-4,
+            omega_i: [3.0, -1.0, 0.5],
+            body_j: None,
+            dt: 1e-6,
+        };
+        let wall = RollingModel::Cdt.torque(&input, 0.4, &mut [], true);
+        assert_eq!(wall, cdt_wall(input.en, input.spin, 1e3, 1e-5, 5e-4, 0.4));
+        let pair = RollingModel::Cdt.torque(&RollingInput { body_j: Some((5e-4, [0.0; 3])), ..input }, 0.4, &mut [], true);
+        assert_eq!(pair, cdt(input.en, input.spin, 1e3, 1e-5, 5e-4, 0.4));
+        // Both are μr kn δ R along the spin's tangential part, rounded in their own order.
+        for k in 0..3 {
+            assert!((wall.torque_i[k] - pair.torque_i[k]).abs() <= 1e-15 * wall.torque_i[0].abs());
+        }
+    }
+
+    #[test]
+    fn epsd2_declares_its_spring_energy() {
+        let (kt, reff) = (1e3, 2.5e-4);
+        let spring = [1e-6, -2e-6, 0.0];
+        let kr = kt * reff * reff;
+        let stored = RollingModel::Epsd2.stored_energy(kt, reff, &spring);
+        assert!((stored - (1e-12 + 4e-12) / (2.0 * kr)).abs() < 1e-12 * stored);
+        assert_eq!(RollingModel::Cdt.stored_energy(kt, reff, &[]), 0.0);
+        assert_eq!(RollingModel::Epsd2.history().len(), 3);
+    }
 }
