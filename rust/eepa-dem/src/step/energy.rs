@@ -53,12 +53,12 @@
 use std::fs::File;
 use std::io::{BufWriter, Write};
 
-use eepa_law::energy::{hertz_energy, linear_energy, spring_energy, HystereticEnergy};
-use eepa_law::{ContactForces, Kinematics, RollingModel, TangentialModel, Vec3};
+use eepa_law::energy::spring_energy;
+use eepa_law::{ContactForces, Kinematics, NormalModel, RollingModel, TangentialModel, Vec3};
 
 use crate::scene::materials::ResolvedGran;
 use crate::scene::particles::{Particles, INERTIA};
-use crate::step::force::{ContactKernel, Edinburgh, Eepa, EepaMixed, HertzKernel, Hooke, Tally};
+use crate::step::force::{ContactKernel, Kernel, Models, SubKinds, Tally};
 
 /// Which side of a contact is not particle i: particle type j, or a wall.
 #[derive(Clone, Copy, Debug)]
@@ -73,101 +73,17 @@ pub trait ContactEnergy: ContactKernel {
     /// dissipation of the evaluation (J). `before` is the first history double before the
     /// evaluation (δmax for the hysteretic laws), `history` the contact's history after it.
     fn normal_energy(&self, itype: u32, other: Other, overlap: f64, before: f64, history: &[f64], forces: &ContactForces) -> (f64, f64);
-    /// The tangential spring's stiffness kt, N/m, at this contact; `radius` is R* (pairs) or
-    /// the sphere's radius (walls).
-    fn tangential_stiffness(&self, itype: u32, other: Other, overlap: f64, radius: f64, forces: &ContactForces) -> f64;
 }
 
-fn hysteretic(e: &HystereticEnergy, overlap: f64, before: f64, history: &[f64], forces: &ContactForces) -> (f64, f64) {
-    let max_after = history[0];
-    (e.elastic_energy(overlap, max_after), e.plastic_dissipation(before, overlap, max_after, forces.normal.branch))
-}
-
-impl<E: eepa_law::Exponents + Sync, S: crate::step::force::SubKinds> ContactEnergy for Eepa<'_, E, S> {
+/// Every kernel books its normal model's own closed forms (`NormalModel::energy`).
+impl<T: Models, S: SubKinds> ContactEnergy for Kernel<'_, T, S> {
     fn normal_energy(&self, it: u32, other: Other, overlap: f64, before: f64, history: &[f64], forces: &ContactForces) -> (f64, f64) {
-        let law = match other {
-            Other::Particle(jt) => self.laws.get(it, jt),
-            Other::Wall => self.laws.get_wall(it),
+        let before = std::slice::from_ref(&before);
+        let e = match other {
+            Other::Particle(jt) => self.models.pair(it, jt).energy(overlap, before, history, &forces.normal),
+            Other::Wall => self.models.wall(it).energy(overlap, before, history, &forces.normal),
         };
-        hysteretic(&HystereticEnergy::of_law(&law.normal), overlap, before, history, forces)
-    }
-    fn tangential_stiffness(&self, it: u32, other: Other, _overlap: f64, _radius: f64, forces: &ContactForces) -> f64 {
-        let law = match other {
-            Other::Particle(jt) => self.laws.get(it, jt),
-            Other::Wall => self.laws.get_wall(it),
-        };
-        law.params.tangential_stiffness_ratio * forces.normal.stiffness
-    }
-}
-
-impl<S: crate::step::force::SubKinds> ContactEnergy for EepaMixed<'_, S> {
-    fn normal_energy(&self, it: u32, other: Other, overlap: f64, before: f64, history: &[f64], forces: &ContactForces) -> (f64, f64) {
-        let law = match other {
-            Other::Particle(jt) => self.laws.get(it, jt),
-            Other::Wall => self.laws.get_wall(it),
-        };
-        hysteretic(&HystereticEnergy::of_law(&law.normal), overlap, before, history, forces)
-    }
-    fn tangential_stiffness(&self, it: u32, other: Other, _overlap: f64, _radius: f64, forces: &ContactForces) -> f64 {
-        let law = match other {
-            Other::Particle(jt) => self.laws.get(it, jt),
-            Other::Wall => self.laws.get_wall(it),
-        };
-        law.params.tangential_stiffness_ratio * forces.normal.stiffness
-    }
-}
-
-impl<E: eepa_law::Exponents + Sync, S: crate::step::force::SubKinds> Edinburgh<'_, E, S> {
-    fn energy_constants(&self, it: u32, other: Other) -> HystereticEnergy {
-        let p = match other {
-            Other::Particle(jt) => self.params.get(it, jt),
-            Other::Wall => self.params.get_wall(it),
-        };
-        let (n, chi) = self.exponents.values();
-        HystereticEnergy {
-            k1: p.k1,
-            k2: p.k1 * p.unloading_ratio,
-            kadh: p.adhesion_ratio * p.k1,
-            f0: p.pull_off_force,
-            n,
-            chi,
-        }
-    }
-}
-
-impl<E: eepa_law::Exponents + Sync, S: crate::step::force::SubKinds> ContactEnergy for Edinburgh<'_, E, S> {
-    fn normal_energy(&self, it: u32, other: Other, overlap: f64, before: f64, history: &[f64], forces: &ContactForces) -> (f64, f64) {
-        hysteretic(&self.energy_constants(it, other), overlap, before, history, forces)
-    }
-    fn tangential_stiffness(&self, _it: u32, _other: Other, _overlap: f64, _radius: f64, forces: &ContactForces) -> f64 {
-        // edinburgh/stiffness sets kt = kn = k1.
-        forces.normal.stiffness
-    }
-}
-
-impl<S: crate::step::force::SubKinds> ContactEnergy for Hooke<'_, S> {
-    fn normal_energy(&self, _it: u32, _other: Other, overlap: f64, _before: f64, _history: &[f64], forces: &ContactForces) -> (f64, f64) {
-        (linear_energy(forces.normal.stiffness, overlap), 0.0)
-    }
-    fn tangential_stiffness(&self, it: u32, other: Other, _overlap: f64, _radius: f64, _forces: &ContactForces) -> f64 {
-        match other {
-            Other::Particle(jt) => self.params.get(it, jt).kt,
-            Other::Wall => self.params.get_wall(it).kt,
-        }
-    }
-}
-
-impl<S: crate::step::force::SubKinds> ContactEnergy for HertzKernel<'_, S> {
-    fn normal_energy(&self, _it: u32, _other: Other, overlap: f64, _before: f64, _history: &[f64], forces: &ContactForces) -> (f64, f64) {
-        (hertz_energy(forces.normal.stiffness, overlap), 0.0)
-    }
-    fn tangential_stiffness(&self, it: u32, other: Other, overlap: f64, radius: f64, _forces: &ContactForces) -> f64 {
-        let p = match other {
-            Other::Particle(jt) => self.params.get(it, jt),
-            Other::Wall => self.params.get_wall(it),
-        };
-        // normal_model_hertz.h: kt = 8 G* sqrt(R* δ).
-        8.0 * p.effective_shear_modulus * (radius * overlap).sqrt()
+        (e.stored, e.plastic)
     }
 }
 
@@ -425,7 +341,7 @@ impl Ledger {
             self.plastic += plastic;
         }
         if layout.shear.is_some() || layout.rolling_spring.is_some() {
-            let kt = kernel.tangential_stiffness(itype, other.0, kin.overlap, radius, c);
+            let kt = c.normal.tangential_stiffness;
             if let Some(o) = layout.shear {
                 self.stored_tangential += spring_energy(kt, [history[o], history[o + 1], history[o + 2]]);
             }

@@ -8,7 +8,7 @@
 //! dispatched per contact except the constant sub-model branches of the law.
 
 use eepa_law::contact::{self, RollingKind, SubModels, TangentialKind};
-use eepa_law::native::{EdinburghNormal, EdinburghStiffness, Hertz, HookeStiffness};
+use eepa_law::native::{EdinburghNormal, EdinburghStiffness};
 use eepa_law::{pair_kinematics, with_shape, Bodies, ContactForces, EepaNormal, Exponents, Kinematics, NormalModel, TangentialModel, Vec3};
 use rayon::prelude::*;
 
@@ -139,17 +139,151 @@ pub fn uniform_subs(table: &Table<SubModels>) -> Option<(TangentialModel, eepa_l
         .then_some((first.tangential, first.rolling))
 }
 
-/// `edinburgh/stiffness` (fixKc on) with LIGGGHTS' sub-models.
-pub struct Edinburgh<'a, E, S> {
+/// The normal models of a pair style, one per type pair (one per particle type at a wall):
+/// what the one kernel, [`Kernel`], reads per contact. A normal model of the law is registered
+/// in eepa-dem by one implementation of this over its parameter table and one arm of
+/// [`with_kernel`].
+pub trait Models: Sync {
+    type Model<'m>: NormalModel
+    where
+        Self: 'm;
+    /// Whether [`Models::batch`] gives `Some` (constant per type).
+    const BATCHED: bool = false;
+    /// The model of particle types (itype, jtype).
+    fn pair(&self, itype: u32, jtype: u32) -> Self::Model<'_>;
+    /// The model of particle type `itype` against the wall.
+    fn wall(&self, itype: u32) -> Self::Model<'_>;
+    /// The constants of the batched kernel ([`batch`], edinburgh/stiffness with n = 1) for two
+    /// contacts of types (it[k], jt[k]).
+    #[inline(always)]
+    fn batch(&self, it: [u32; 2], jt: [u32; 2]) -> Option<[&EdinburghStiffness; 2]> {
+        let _ = (it, jt);
+        None
+    }
+}
+
+/// A table of models that are their own parameters (`hooke/stiffness`, `hertz`).
+#[derive(Clone, Copy)]
+pub struct Plain<'a, M>(pub &'a Table<M>);
+
+impl<M: NormalModel + Copy + Sync> Models for Plain<'_, M> {
+    type Model<'m>
+        = M
+    where
+        Self: 'm;
+    #[inline(always)]
+    fn pair(&self, it: u32, jt: u32) -> M {
+        *self.0.get(it, jt)
+    }
+    #[inline(always)]
+    fn wall(&self, it: u32) -> M {
+        *self.0.get_wall(it)
+    }
+}
+
+/// `edinburgh/stiffness` (fixKc on) with the exponents of the run.
+#[derive(Clone, Copy)]
+pub struct EdinburghModels<'a, E> {
     pub params: &'a Table<EdinburghStiffness>,
-    pub sub: SubTable<'a, S>,
     pub exponents: E,
 }
 
-impl<E: Exponents + Sync, S: SubKinds> ContactKernel for Edinburgh<'_, E, S> {
+impl<E: Exponents + Sync> Models for EdinburghModels<'_, E> {
+    type Model<'m>
+        = EdinburghNormal<'m, E>
+    where
+        Self: 'm;
+    const BATCHED: bool = E::LINEAR;
+    #[inline(always)]
+    fn pair(&self, it: u32, jt: u32) -> EdinburghNormal<'_, E> {
+        EdinburghNormal { params: self.params.get(it, jt), exponents: self.exponents }
+    }
+    #[inline(always)]
+    fn wall(&self, it: u32) -> EdinburghNormal<'_, E> {
+        EdinburghNormal { params: self.params.get_wall(it), exponents: self.exponents }
+    }
+    #[inline(always)]
+    fn batch(&self, it: [u32; 2], jt: [u32; 2]) -> Option<[&EdinburghStiffness; 2]> {
+        Self::BATCHED.then(|| [self.params.get(it[0], jt[0]), self.params.get(it[1], jt[1])])
+    }
+}
+
+/// `eepa`, the project's law, with the exponents of the run (the same for every type pair).
+#[derive(Clone, Copy)]
+pub struct EepaModels<'a, E> {
+    pub laws: &'a Table<eepa_law::Law>,
+    pub exponents: E,
+}
+
+impl<E: Exponents + Sync> Models for EepaModels<'_, E> {
+    type Model<'m>
+        = EepaNormal<'m, E>
+    where
+        Self: 'm;
+    #[inline(always)]
+    fn pair(&self, it: u32, jt: u32) -> EepaNormal<'_, E> {
+        EepaNormal { law: self.laws.get(it, jt), exponents: self.exponents }
+    }
+    #[inline(always)]
+    fn wall(&self, it: u32) -> EepaNormal<'_, E> {
+        EepaNormal { law: self.laws.get_wall(it), exponents: self.exponents }
+    }
+}
+
+/// `eepa` with exponents that differ between type pairs: each contact's exponent type is
+/// chosen from its law (correct, slower; uniform tables use [`EepaModels`]).
+#[derive(Clone, Copy)]
+pub struct EepaMixedModels<'a>(pub &'a Table<eepa_law::Law>);
+
+/// One type pair's law of an [`EepaMixedModels`] table, its exponents dispatched per call.
+#[derive(Clone, Copy)]
+pub struct EepaAnyShape<'a>(pub &'a eepa_law::Law);
+
+impl NormalModel for EepaAnyShape<'_> {
+    const HISTORY: &'static [eepa_law::HistoryValue] = <EepaNormal<'static, eepa_law::Linear> as NormalModel>::HISTORY;
+    // Each pair's own constants: a linear pair (n = χ = 1) reads its cached γn and γt.
+    fn pair_constants(&self, effective_mass: f64, effective_radius: f64) -> PairConstants {
+        let law = self.0;
+        with_shape!(law.normal.shape, e => EepaNormal { law, exponents: e }.pair_constants(effective_mass, effective_radius))
+    }
+    fn normal(&self, overlap: f64, normal_velocity: f64, constants: &PairConstants, history: &mut [f64]) -> eepa_law::NormalContact {
+        let law = self.0;
+        with_shape!(law.normal.shape, e => EepaNormal { law, exponents: e }.normal(overlap, normal_velocity, constants, history))
+    }
+    fn timestep_stiffness(&self, overlap: f64) -> Option<f64> {
+        let law = self.0;
+        with_shape!(law.normal.shape, e => EepaNormal { law, exponents: e }.timestep_stiffness(overlap))
+    }
+    fn energy(&self, overlap: f64, before: &[f64], after: &[f64], normal: &eepa_law::NormalContact) -> eepa_law::NormalEnergy {
+        let law = self.0;
+        with_shape!(law.normal.shape, e => EepaNormal { law, exponents: e }.energy(overlap, before, after, normal))
+    }
+}
+
+impl Models for EepaMixedModels<'_> {
+    type Model<'m>
+        = EepaAnyShape<'m>
+    where
+        Self: 'm;
+    fn pair(&self, it: u32, jt: u32) -> EepaAnyShape<'_> {
+        EepaAnyShape(self.0.get(it, jt))
+    }
+    fn wall(&self, it: u32) -> EepaAnyShape<'_> {
+        EepaAnyShape(self.0.get_wall(it))
+    }
+}
+
+/// The one contact kernel: a style's normal models with LIGGGHTS' tangential and rolling
+/// sub-models on top, assembled by `eepa_law::contact` (as the shim runs it in LIGGGHTS).
+pub struct Kernel<'a, T, S> {
+    pub models: T,
+    pub sub: SubTable<'a, S>,
+}
+
+impl<T: Models, S: SubKinds> ContactKernel for Kernel<'_, T, S> {
     #[inline(always)]
     fn batched(&self) -> bool {
-        E::LINEAR && matches!(S::FIXED, Some((TangentialModel::History, eepa_law::RollingModel::Cdt | eepa_law::RollingModel::Off)))
+        T::BATCHED && matches!(S::FIXED, Some((TangentialModel::History, eepa_law::RollingModel::Cdt | eepa_law::RollingModel::Off)))
     }
     #[inline(always)]
     fn batch_params(&self, it: [u32; 2], jt: [u32; 2]) -> Option<(batch::Params, bool)> {
@@ -158,105 +292,20 @@ impl<E: Exponents + Sync, S: SubKinds> ContactKernel for Edinburgh<'_, E, S> {
         }
         let cdt = matches!(S::FIXED, Some((_, eepa_law::RollingModel::Cdt)));
         let (s0, s1) = (self.sub.get(it[0], jt[0]), self.sub.get(it[1], jt[1]));
-        let p = [self.params.get(it[0], jt[0]), self.params.get(it[1], jt[1])];
+        let p = self.models.batch(it, jt)?;
         Some((batch::Params::new(p, [s0.friction, s1.friction], [s0.rolling_friction, s1.rolling_friction]), cdt))
     }
-    fn pair_constants(&self, it: u32, jt: u32, mi: f64, mj: f64, ri: f64, rj: f64) -> PairConstants {
-        EdinburghNormal { params: self.params.get(it, jt), exponents: self.exponents }.pair_constants(mi * mj / (mi + mj), ri * rj / (ri + rj))
-    }
-    #[inline(always)]
-    fn pair(&self, it: u32, jt: u32, kin: &Kinematics, b: &Bodies, c: PairConstants, dt: f64, h: &mut [f64], update: bool) -> ContactForces {
-        let model = EdinburghNormal { params: self.params.get(it, jt), exponents: self.exponents };
-        contact::pair(&model, &self.sub.get(it, jt), kin, b, &c, dt, h, update)
-    }
-    #[inline(always)]
-    fn wall(&self, it: u32, kin: &Kinematics, radius: f64, omega: Vec3, mass: f64, dt: f64, h: &mut [f64], update: bool) -> ContactForces {
-        let model = EdinburghNormal { params: self.params.get_wall(it), exponents: self.exponents };
-        contact::wall(&model, &self.sub.get_wall(it), kin, radius, omega, mass, dt, h, update)
-    }
-}
-
-/// `hooke/stiffness`.
-pub struct Hooke<'a, S> {
-    pub params: &'a Table<HookeStiffness>,
-    pub sub: SubTable<'a, S>,
-}
-
-impl<S: SubKinds> ContactKernel for Hooke<'_, S> {
-    #[inline(always)]
-    fn pair(&self, it: u32, jt: u32, kin: &Kinematics, b: &Bodies, c: PairConstants, dt: f64, h: &mut [f64], update: bool) -> ContactForces {
-        contact::pair(self.params.get(it, jt), &self.sub.get(it, jt), kin, b, &c, dt, h, update)
-    }
-    #[inline(always)]
-    fn wall(&self, it: u32, kin: &Kinematics, radius: f64, omega: Vec3, mass: f64, dt: f64, h: &mut [f64], update: bool) -> ContactForces {
-        contact::wall(self.params.get_wall(it), &self.sub.get_wall(it), kin, radius, omega, mass, dt, h, update)
-    }
-}
-
-/// `hertz`.
-pub struct HertzKernel<'a, S> {
-    pub params: &'a Table<Hertz>,
-    pub sub: SubTable<'a, S>,
-}
-
-impl<S: SubKinds> ContactKernel for HertzKernel<'_, S> {
     #[inline(always)]
     fn pair_constants(&self, it: u32, jt: u32, mi: f64, mj: f64, ri: f64, rj: f64) -> PairConstants {
-        self.params.get(it, jt).pair_constants(mi * mj / (mi + mj), ri * rj / (ri + rj))
+        self.models.pair(it, jt).pair_constants(mi * mj / (mi + mj), ri * rj / (ri + rj))
     }
     #[inline(always)]
     fn pair(&self, it: u32, jt: u32, kin: &Kinematics, b: &Bodies, c: PairConstants, dt: f64, h: &mut [f64], update: bool) -> ContactForces {
-        contact::pair(self.params.get(it, jt), &self.sub.get(it, jt), kin, b, &c, dt, h, update)
+        contact::pair(&self.models.pair(it, jt), &self.sub.get(it, jt), kin, b, &c, dt, h, update)
     }
     #[inline(always)]
     fn wall(&self, it: u32, kin: &Kinematics, radius: f64, omega: Vec3, mass: f64, dt: f64, h: &mut [f64], update: bool) -> ContactForces {
-        contact::wall(self.params.get_wall(it), &self.sub.get_wall(it), kin, radius, omega, mass, dt, h, update)
-    }
-}
-
-/// `eepa`: the project's law, with LIGGGHTS' sub-models on top as the shim runs it.
-pub struct Eepa<'a, E, S> {
-    pub laws: &'a Table<eepa_law::Law>,
-    pub sub: SubTable<'a, S>,
-    pub exponents: E,
-}
-
-impl<E: Exponents + Sync, S: SubKinds> ContactKernel for Eepa<'_, E, S> {
-    fn pair_constants(&self, it: u32, jt: u32, mi: f64, mj: f64, ri: f64, rj: f64) -> PairConstants {
-        EepaNormal { law: self.laws.get(it, jt), exponents: self.exponents }.pair_constants(mi * mj / (mi + mj), ri * rj / (ri + rj))
-    }
-    #[inline(always)]
-    fn pair(&self, it: u32, jt: u32, kin: &Kinematics, b: &Bodies, c: PairConstants, dt: f64, h: &mut [f64], update: bool) -> ContactForces {
-        let model = EepaNormal { law: self.laws.get(it, jt), exponents: self.exponents };
-        contact::pair(&model, &self.sub.get(it, jt), kin, b, &c, dt, h, update)
-    }
-    #[inline(always)]
-    fn wall(&self, it: u32, kin: &Kinematics, radius: f64, omega: Vec3, mass: f64, dt: f64, h: &mut [f64], update: bool) -> ContactForces {
-        let model = EepaNormal { law: self.laws.get_wall(it), exponents: self.exponents };
-        contact::wall(&model, &self.sub.get_wall(it), kin, radius, omega, mass, dt, h, update)
-    }
-}
-
-/// `eepa` with exponents that differ between type pairs: the exponent type is chosen per
-/// contact from its law (correct, slower; uniform tables use [`Eepa`]).
-pub struct EepaMixed<'a, S> {
-    pub laws: &'a Table<eepa_law::Law>,
-    pub sub: SubTable<'a, S>,
-}
-
-impl<S: SubKinds> ContactKernel for EepaMixed<'_, S> {
-    // Each pair's own constants: a linear pair (n = χ = 1) reads its cached γn and γt.
-    fn pair_constants(&self, it: u32, jt: u32, mi: f64, mj: f64, ri: f64, rj: f64) -> PairConstants {
-        let law = self.laws.get(it, jt);
-        with_shape!(law.normal.shape, e => EepaNormal { law, exponents: e }.pair_constants(mi * mj / (mi + mj), ri * rj / (ri + rj)))
-    }
-    fn pair(&self, it: u32, jt: u32, kin: &Kinematics, b: &Bodies, c: PairConstants, dt: f64, h: &mut [f64], update: bool) -> ContactForces {
-        let law = self.laws.get(it, jt);
-        with_shape!(law.normal.shape, e => contact::pair(&EepaNormal { law, exponents: e }, &self.sub.get(it, jt), kin, b, &c, dt, h, update))
-    }
-    fn wall(&self, it: u32, kin: &Kinematics, radius: f64, omega: Vec3, mass: f64, dt: f64, h: &mut [f64], update: bool) -> ContactForces {
-        let law = self.laws.get_wall(it);
-        with_shape!(law.normal.shape, e => contact::wall(&EepaNormal { law, exponents: e }, &self.sub.get_wall(it), kin, radius, omega, mass, dt, h, update))
+        contact::wall(&self.models.wall(it), &self.sub.get_wall(it), kin, radius, omega, mass, dt, h, update)
     }
 }
 
@@ -289,25 +338,25 @@ macro_rules! with_kernel {
         match &resolved.normal {
             $crate::scene::materials::NormalLaws::Edinburgh { params, shape } => {
                 eepa_law::with_shape!(*shape, e => {
-                    let $k = $crate::step::force::Edinburgh { params, sub, exponents: e };
+                    let $k = $crate::step::force::Kernel { models: $crate::step::force::EdinburghModels { params, exponents: e }, sub };
                     $body
                 })
             }
             $crate::scene::materials::NormalLaws::Hooke(params) => {
-                let $k = $crate::step::force::Hooke { params, sub };
+                let $k = $crate::step::force::Kernel { models: $crate::step::force::Plain(params), sub };
                 $body
             }
             $crate::scene::materials::NormalLaws::Hertz(params) => {
-                let $k = $crate::step::force::HertzKernel { params, sub };
+                let $k = $crate::step::force::Kernel { models: $crate::step::force::Plain(params), sub };
                 $body
             }
             $crate::scene::materials::NormalLaws::Eepa { laws, shape, .. } => {
                 if $crate::scene::materials::is_mixed_shape(*shape) {
-                    let $k = $crate::step::force::EepaMixed { laws, sub };
+                    let $k = $crate::step::force::Kernel { models: $crate::step::force::EepaMixedModels(laws), sub };
                     $body
                 } else {
                     eepa_law::with_shape!(*shape, e => {
-                        let $k = $crate::step::force::Eepa { laws, sub, exponents: e };
+                        let $k = $crate::step::force::Kernel { models: $crate::step::force::EepaModels { laws, exponents: e }, sub };
                         $body
                     })
                 }
@@ -565,7 +614,7 @@ mod tests {
     use super::*;
     use eepa_law::{Linear, NormalParams, PairParams};
 
-    /// A table whose type pairs have different exponents runs through [`EepaMixed`]: its
+    /// A table whose type pairs have different exponents runs through [`EepaMixedModels`]: its
     /// linear pairs must keep the damping of their restitution, as in a uniform table.
     #[test]
     fn mixed_exponent_tables_keep_the_damping_of_their_linear_pairs() {
@@ -576,8 +625,8 @@ mod tests {
         let (linear, power) = (damped(1.0), damped(1.5));
         let laws = Table { n: 2, values: vec![linear, power, power, power] };
         let sub = Table { n: 2, values: vec![linear.sub_models(); 4] };
-        let mixed = EepaMixed { laws: &laws, sub: SubTable::<AnySub>::new(&sub) };
-        let uniform = Eepa { laws: &laws, sub: SubTable::<AnySub>::new(&sub), exponents: Linear };
+        let mixed = Kernel { models: EepaMixedModels(&laws), sub: SubTable::<AnySub>::new(&sub) };
+        let uniform = Kernel { models: EepaModels { laws: &laws, exponents: Linear }, sub: SubTable::<AnySub>::new(&sub) };
         let (m, r) = (2.3e-6, 5e-4);
         let constants = mixed.pair_constants(1, 1, m, m, r, r);
         assert_eq!(constants, uniform.pair_constants(1, 1, m, m, r, r));
