@@ -220,7 +220,7 @@ impl<T> Table<T> {
 /// The normal law resolved for every type pair.
 #[derive(Clone, Debug)]
 pub enum NormalLaws {
-    Eepa { laws: Table<Law>, shape: Shape, tangential_damping: bool, eepa_friction_limit: bool },
+    Eepa { laws: Table<Law>, shape: Shape },
     Edinburgh { params: Table<EdinburghStiffness>, shape: Shape },
     Hooke(Table<HookeStiffness>),
     Hertz(Table<Hertz>),
@@ -441,12 +441,7 @@ impl ResolvedGran {
                 } else {
                     Shape::PowerChi { n: f64::NAN, chi: f64::NAN }
                 };
-                NormalLaws::Eepa {
-                    laws: make(tj, laws),
-                    shape,
-                    tangential_damping: spec.tangential_damping,
-                    eepa_friction_limit: spec.eepa_friction_limit,
-                }
+                NormalLaws::Eepa { laws: make(tj, laws), shape }
             }
         };
 
