@@ -9,6 +9,10 @@
 //! a null pointer `EEPA_ERR_NULL_POINTER`, a NaN or infinite input `EEPA_ERR_INVALID_INPUT`,
 //! and the detailed message is kept for [`eepa_last_error`]. Outputs and history are written
 //! only on success.
+//!
+//! Modules: [`ffi`] (the header's declarations), `guard` (the boundary: panics, null pointers,
+//! status codes, the last error), `convert` (the header's structs to and from the law's types,
+//! with the input checks); this file holds the exported functions.
 
 #![allow(clippy::missing_safety_doc)] // the safety contract of each function is the header's
 #![allow(non_upper_case_globals)] // bindgen's constant names for the C enums
