@@ -25,7 +25,7 @@
 
 #![allow(clippy::neg_cmp_op_on_partial_ord)] // `!(δ > 0)` also catches NaN, as in `normal`.
 
-use crate::normal::Branch;
+use crate::model::Branch;
 use crate::model::NormalEnergy;
 use crate::params::NormalLaw;
 use crate::vector::Vec3;

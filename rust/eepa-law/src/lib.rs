@@ -41,8 +41,8 @@ pub mod timestep;
 pub mod vector;
 
 pub use contact::{pair_kinematics, wall_kinematics, Bodies, ContactForces, Kinematics, SubModels};
-pub use model::{HistoryValue, Layout, NormalContact, NormalEnergy, NormalModel, PairConstants};
-pub use normal::{hysteresis, normal_force, Branch, EepaNormal, Exponents, Hysteresis, Linear, NormalForce, Power, PowerChi};
+pub use model::{Branch, HistoryValue, Layout, NormalContact, NormalEnergy, NormalModel, PairConstants};
+pub use normal::{hysteresis, normal_force, EepaNormal, Exponents, Hysteresis, Linear, NormalForce, Power, PowerChi};
 pub use params::{
     FrictionLimit, Law, NormalLaw, NormalParams, PairParams, Param, ParamError, RollingModel, Shape, TangentialModel,
 };

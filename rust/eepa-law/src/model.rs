@@ -19,8 +19,21 @@
 
 use std::ffi::CStr;
 
-use crate::normal::Branch;
 use crate::params::{RollingModel, TangentialModel};
+
+/// Branch of Eq. 1 a contact is on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[repr(i32)]
+pub enum Branch {
+    /// Overlap ≤ 0: no force, history reset.
+    Separated = 0,
+    /// k1 δ^n.
+    Virgin = 1,
+    /// k2 (δ^n − δp^n), unloading or reloading.
+    Elastic = 2,
+    /// −kadh δ^χ.
+    Adhesive = 3,
+}
 
 /// One double of a contact's history.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

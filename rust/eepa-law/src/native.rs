@@ -18,7 +18,8 @@
 
 use crate::energy::{hertz_energy, linear_energy, HystereticEnergy};
 use crate::model::{HistoryValue, NormalContact, NormalEnergy, NormalModel, PairConstants};
-use crate::normal::{Branch, Exponents};
+use crate::model::Branch;
+use crate::normal::Exponents;
 
 /// `hooke/stiffness` constants of one type pair (property values as given in the deck).
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -27,26 +27,12 @@
 //! rolling models (kn, kt = kT/k1 of it, γt, and the normal force that bounds friction), its
 //! history, time-step stiffness and energies.
 
-use crate::contact::{self, Bodies, ContactForces, Kinematics};
+use crate::contact::{self, Bodies, ContactForces, Kinematics, SubModels};
 use crate::energy::HystereticEnergy;
-use crate::model::{HistoryValue, NormalContact, NormalEnergy, NormalModel, PairConstants};
+use crate::model::{Branch, HistoryValue, Layout, NormalContact, NormalEnergy, NormalModel, PairConstants};
 use crate::params::{FrictionLimit, Law, NormalLaw};
 use crate::rolling::effective_radius;
 use crate::timestep::stiffest_tangent;
-
-/// Branch of Eq. 1 a contact is on.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-#[repr(i32)]
-pub enum Branch {
-    /// Overlap ≤ 0: no force, history reset.
-    Separated = 0,
-    /// k1 δ^n.
-    Virgin = 1,
-    /// k2 (δ^n − δp^n), unloading or reloading.
-    Elastic = 2,
-    /// −kadh δ^χ.
-    Adhesive = 3,
-}
 
 /// The powers of the overlap a law needs, chosen once per run (see [`crate::with_shape`]).
 pub trait Exponents: Copy {
@@ -416,6 +402,18 @@ impl<E: Exponents> NormalModel for EepaNormal<'_, E> {
 }
 
 impl Law {
+    /// The tangential and rolling sub-models of this type pair, as the contact assembly takes them.
+    pub fn sub_models(&self) -> SubModels {
+        let p = &self.params;
+        SubModels { tangential: p.tangential, rolling: p.rolling, friction: p.friction, rolling_friction: p.rolling_friction }
+    }
+
+    /// Where the contact history of this configuration keeps what: the normal law's maximum
+    /// overlap, then the tangential and rolling models' springs (see [`Layout`]).
+    pub fn layout(&self) -> Layout {
+        Layout::new(EEPA_HISTORY, self.params.tangential, self.params.rolling)
+    }
+
     /// One particle-pair contact of this law and its sub-models, the exponents dispatched at
     /// run time: for single calls (the C ABI). Loops over many contacts call
     /// [`contact::pair`] with an [`EepaNormal`] of a fixed exponent type. `history` holds

@@ -4,8 +4,6 @@
 use std::f64::consts::PI;
 use std::fmt;
 
-use crate::contact::SubModels;
-use crate::model::Layout;
 
 /// The hysteretic normal law of the paper's Eq. 1 (Eq. 2 for n = 1), with EEPA's constant
 /// pull-off force and viscous damping.
@@ -299,20 +297,6 @@ impl PairParams {
         check(Param::Friction, self.friction, self.friction >= 0.0, "must be >= 0")?;
         check(Param::RollingFriction, self.rolling_friction, self.rolling_friction >= 0.0, "must be >= 0")?;
         Ok(Law { params: *self, normal })
-    }
-}
-
-impl Law {
-    /// The tangential and rolling sub-models of this type pair, as the contact assembly takes them.
-    pub fn sub_models(&self) -> SubModels {
-        let p = &self.params;
-        SubModels { tangential: p.tangential, rolling: p.rolling, friction: p.friction, rolling_friction: p.rolling_friction }
-    }
-
-    /// Where the contact history of this configuration keeps what: the normal law's maximum
-    /// overlap, then the tangential and rolling models' springs (see [`Layout`]).
-    pub fn layout(&self) -> Layout {
-        Layout::new(crate::normal::EEPA_HISTORY, self.params.tangential, self.params.rolling)
     }
 }
 
