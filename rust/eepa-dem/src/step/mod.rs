@@ -139,11 +139,6 @@ impl World<'_> {
         let mut ctx = FixContext { scene, out, energy: state.energy.as_deref_mut(), dt: settings.dt, step: *step, skin: settings.skin, update };
         hook(fixes[k].as_mut(), &mut ctx)
     }
-
-    /// The gravity fixes as (group bit, acceleration), for the energy ledger.
-    fn gravity(&self) -> Vec<(u32, Vec3)> {
-        gravity_of(self.fixes)
-    }
 }
 
 /// Resolve the pair style against the properties.
@@ -363,9 +358,8 @@ pub fn setup(w: &mut World) -> Result<(), String> {
     w.state.sort_bins = None;
     rebuild(w, Sort::Setup)?;
     compute_forces(w, false);
-    let gravity = w.gravity();
     if let Some(ledger) = w.state.energy.as_deref_mut() {
-        ledger.setup(&w.scene.particles, &gravity);
+        ledger.setup(&w.scene.particles, &gravity_of(w.fixes));
     }
     check_finite(w)
 }
@@ -451,9 +445,9 @@ pub fn advance(w: &mut World) -> Result<(), String> {
     }
     compute_forces(w, true);
     w.each_fix(true, |f, ctx| f.final_integrate(ctx));
-    let gravity = w.gravity();
+    // Only with the ledger on: the gravity list is built for it alone.
     if let Some(ledger) = w.state.energy.as_deref_mut() {
-        ledger.end_of_step(&w.scene.particles, &gravity, w.settings.dt);
+        ledger.end_of_step(&w.scene.particles, &gravity_of(w.fixes), w.settings.dt);
     }
     Ok(())
 }
