@@ -54,19 +54,20 @@ pub trait ContactKernel: Sync {
     #[allow(clippy::too_many_arguments)]
     fn pair(&self, itype: u32, jtype: u32, kin: &Kinematics, bodies: &Bodies, constants: PairConstants, dt: f64, history: &mut [f64], update: bool) -> ContactForces;
 
-    /// The constants of the batched form of this kernel for two contacts of types
-    /// (it[k], jt[k]) (see [`batch`]), or `None` if it has none. Constant per kernel type.
-    #[inline(always)]
-    fn batch_params(&self, it: [u32; 2], jt: [u32; 2]) -> Option<(batch::Params, bool)> {
-        let _ = (it, jt);
-        None
-    }
+    /// The normal law of the batched form of this kernel ([`batch`]), if it has one.
+    type Lane: batch::LaneLaw;
 
-    /// Whether [`ContactKernel::batch_params`] gives `Some` (constant per kernel type).
-    #[inline(always)]
-    fn batched(&self) -> bool {
-        false
-    }
+    /// Whether the pair loop may evaluate contacts in batches: the normal law has a batched
+    /// form and [`batch::covers`] the sub-models (constant per kernel type).
+    fn batched(&self) -> bool;
+
+    /// The rolling model of the batched form (constant per kernel type; only asked when
+    /// [`ContactKernel::batched`]).
+    fn batch_rolling(&self) -> eepa_law::RollingModel;
+
+    /// The batched law, μ and μr of type pair (itype, jtype) (only asked when
+    /// [`ContactKernel::batched`]).
+    fn batch_law(&self, itype: u32, jtype: u32) -> (Self::Lane, f64, f64);
 
     /// Forces of a sphere of type `itype`, radius `radius`, spin `omega`, mass `mass` on a wall.
     #[allow(clippy::too_many_arguments)]
@@ -147,17 +148,18 @@ pub trait Models: Sync {
     type Model<'m>: NormalModel
     where
         Self: 'm;
-    /// Whether [`Models::batch`] gives `Some` (constant per type).
+    /// The normal law of the batched form ([`batch::NoLanes`] if there is none).
+    type Lane: batch::LaneLaw;
+    /// Whether [`Models::lane`] gives `Some` (constant per type).
     const BATCHED: bool = false;
     /// The model of particle types (itype, jtype).
     fn pair(&self, itype: u32, jtype: u32) -> Self::Model<'_>;
     /// The model of particle type `itype` against the wall.
     fn wall(&self, itype: u32) -> Self::Model<'_>;
-    /// The constants of the batched kernel ([`batch`], edinburgh/stiffness with n = 1) for two
-    /// contacts of types (it[k], jt[k]).
+    /// The batched law of types (itype, jtype), if there is one.
     #[inline(always)]
-    fn batch(&self, it: [u32; 2], jt: [u32; 2]) -> Option<[&EdinburghStiffness; 2]> {
-        let _ = (it, jt);
+    fn lane(&self, itype: u32, jtype: u32) -> Option<Self::Lane> {
+        let _ = (itype, jtype);
         None
     }
 }
@@ -171,6 +173,7 @@ impl<M: NormalModel + Copy + Sync> Models for Plain<'_, M> {
         = M
     where
         Self: 'm;
+    type Lane = batch::NoLanes;
     #[inline(always)]
     fn pair(&self, it: u32, jt: u32) -> M {
         *self.0.get(it, jt)
@@ -188,11 +191,12 @@ pub struct EdinburghModels<'a, E> {
     pub exponents: E,
 }
 
-impl<E: Exponents + Sync> Models for EdinburghModels<'_, E> {
+impl<'a, E: Exponents + Sync> Models for EdinburghModels<'a, E> {
     type Model<'m>
         = EdinburghNormal<'m, E>
     where
         Self: 'm;
+    type Lane = &'a EdinburghStiffness;
     const BATCHED: bool = E::LINEAR;
     #[inline(always)]
     fn pair(&self, it: u32, jt: u32) -> EdinburghNormal<'_, E> {
@@ -203,8 +207,8 @@ impl<E: Exponents + Sync> Models for EdinburghModels<'_, E> {
         EdinburghNormal { params: self.params.get_wall(it), exponents: self.exponents }
     }
     #[inline(always)]
-    fn batch(&self, it: [u32; 2], jt: [u32; 2]) -> Option<[&EdinburghStiffness; 2]> {
-        Self::BATCHED.then(|| [self.params.get(it[0], jt[0]), self.params.get(it[1], jt[1])])
+    fn lane(&self, it: u32, jt: u32) -> Option<&'a EdinburghStiffness> {
+        Self::BATCHED.then(|| self.params.get(it, jt))
     }
 }
 
@@ -215,11 +219,17 @@ pub struct EepaModels<'a, E> {
     pub exponents: E,
 }
 
-impl<E: Exponents + Sync> Models for EepaModels<'_, E> {
+impl<'a, E: Exponents + Sync> Models for EepaModels<'a, E> {
     type Model<'m>
         = EepaNormal<'m, E>
     where
         Self: 'm;
+    type Lane = &'a eepa_law::Law;
+    const BATCHED: bool = E::LINEAR;
+    #[inline(always)]
+    fn lane(&self, it: u32, jt: u32) -> Option<&'a eepa_law::Law> {
+        Self::BATCHED.then(|| self.laws.get(it, jt))
+    }
     #[inline(always)]
     fn pair(&self, it: u32, jt: u32) -> EepaNormal<'_, E> {
         EepaNormal { law: self.laws.get(it, jt), exponents: self.exponents }
@@ -265,6 +275,7 @@ impl Models for EepaMixedModels<'_> {
         = EepaAnyShape<'m>
     where
         Self: 'm;
+    type Lane = batch::NoLanes;
     fn pair(&self, it: u32, jt: u32) -> EepaAnyShape<'_> {
         EepaAnyShape(self.0.get(it, jt))
     }
@@ -281,19 +292,20 @@ pub struct Kernel<'a, T, S> {
 }
 
 impl<T: Models, S: SubKinds> ContactKernel for Kernel<'_, T, S> {
+    type Lane = T::Lane;
     #[inline(always)]
     fn batched(&self) -> bool {
-        T::BATCHED && matches!(S::FIXED, Some((TangentialModel::History, eepa_law::RollingModel::Cdt | eepa_law::RollingModel::Off)))
+        T::BATCHED && matches!(S::FIXED, Some((t, r)) if batch::covers(t, r))
     }
     #[inline(always)]
-    fn batch_params(&self, it: [u32; 2], jt: [u32; 2]) -> Option<(batch::Params, bool)> {
-        if !self.batched() {
-            return None;
-        }
-        let cdt = matches!(S::FIXED, Some((_, eepa_law::RollingModel::Cdt)));
-        let (s0, s1) = (self.sub.get(it[0], jt[0]), self.sub.get(it[1], jt[1]));
-        let p = self.models.batch(it, jt)?;
-        Some((batch::Params::new(p, [s0.friction, s1.friction], [s0.rolling_friction, s1.rolling_friction]), cdt))
+    fn batch_rolling(&self) -> eepa_law::RollingModel {
+        S::FIXED.map_or(eepa_law::RollingModel::Off, |(_, r)| r)
+    }
+    #[inline(always)]
+    fn batch_law(&self, it: u32, jt: u32) -> (T::Lane, f64, f64) {
+        let s = self.sub.get(it, jt);
+        let law = self.models.lane(it, jt).expect("batch_law is asked only when batched");
+        (law, s.friction, s.rolling_friction)
     }
     #[inline(always)]
     fn pair_constants(&self, it: u32, jt: u32, mi: f64, mj: f64, ri: f64, rj: f64) -> PairConstants {
@@ -472,51 +484,73 @@ struct BlockWork<'a> {
     torque: &'a mut [Vec3],
 }
 
-/// The contacts of one block, summed in ascending pair order into its accumulators.
+/// The contacts of one block, summed in ascending pair order into its accumulators, with
+/// batches of `X::N` contacts where the kernel has a batched form.
 #[inline(always)]
-fn block_forces<K: ContactKernel, T: Tally<K>>(kernel: &K, p: &ParticleView, n: usize, stride: usize, w: BlockWork, dt: f64, update: bool, tally: &mut T) {
+fn block_forces<X: batch::Lanes, K: ContactKernel, T: Tally<K>>(kernel: &K, p: &ParticleView, n: usize, stride: usize, w: BlockWork, dt: f64, update: bool, tally: &mut T) {
     let BlockWork { pairs, constants, history, touched, active, hits, force, torque } = w;
     let (force, torque) = (&mut force[..n], &mut torque[..n]);
     touching_pairs(p, pairs, active, hits);
     let mut scalar_from = 0;
     // The batched form has no per-contact kinematics to show a tally: it runs untallied only.
-    if update && kernel.batched() && !T::RECORDS {
-        // Two contacts at a time; in each particle's sums, contact k0 < k1 still comes first.
-        let pairs_of_two = hits.chunks_exact(2);
-        scalar_from = hits.len() - pairs_of_two.remainder().len();
-        for two in pairs_of_two {
-            let (k0, k1) = (two[0] as usize, two[1] as usize);
-            let ([i0, j0], [i1, j1]) = (pairs[k0].map(|q| q as usize), pairs[k1].map(|q| q as usize));
-            assert!(i0 < n && j0 < n && i1 < n && j1 < n);
-            let input = batch::Input::gather(
-                [(p.x[i0], p.x[j0]), (p.x[i1], p.x[j1])],
-                [(p.radius[i0], p.radius[j0]), (p.radius[i1], p.radius[j1])],
-                [(p.v[i0], p.v[j0]), (p.v[i1], p.v[j1])],
-                [(p.omega[i0], p.omega[j0]), (p.omega[i1], p.omega[j1])],
-                [constants[k0], constants[k1]],
-                [&history[k0 * stride..k0 * stride + 4], &history[k1 * stride..k1 * stride + 4]],
-            );
-            let outcome = match kernel.batch_params([p.kind[i0], p.kind[i1]], [p.kind[j0], p.kind[j1]]) {
-                Some((params, cdt)) if input.valid() => Some(batch::edinburgh_history(&params, &input, dt, cdt)),
-                _ => None,
+    if update && kernel.batched() && !T::RECORDS && stride >= 4 {
+        let rolling = kernel.batch_rolling();
+        let batches = hits.chunks_exact(X::N);
+        scalar_from = hits.len() - batches.remainder().len();
+        // The last batch's type pair and constants: most batches share them.
+        let mut last: batch::Cached<X, K::Lane> = None;
+        for ks in batches {
+            let ks: [usize; 4] = std::array::from_fn(|l| ks[l.min(X::N - 1)] as usize);
+            let ij: [(usize, usize); 4] = ks.map(|k| (pairs[k][0] as usize, pairs[k][1] as usize));
+            assert!(ij.iter().all(|&(i, j)| i < n && j < n));
+            let types = ij.map(|(i, j)| (p.kind[i], p.kind[j]));
+            let uniform = types[..X::N].iter().all(|t| *t == types[0]);
+            let mixed;
+            let params = match &last {
+                Some((t, params)) if uniform && *t == types[0] => params,
+                _ if uniform => &last.insert((types[0], batch::Params::new(|_| kernel.batch_law(types[0].0, types[0].1)))).1,
+                _ => {
+                    mixed = batch::Params::new(|l| kernel.batch_law(types[l].0, types[l].1));
+                    &mixed
+                }
             };
-            for (lane, k) in [k0, k1].into_iter().enumerate() {
-                let pair = pairs[k];
-                let (i, j) = (pair[0] as usize, pair[1] as usize);
-                touched[k] = true;
-                let fc = match &outcome {
-                    Some(o) => {
-                        let h = &mut history[k * stride..k * stride + 4];
-                        h[0] = o.max_overlap[lane];
-                        h[1..4].copy_from_slice(&o.shear[lane]);
-                        PairOutput { force: o.force_i[lane], torque_i: o.torque_i[lane], torque_j: o.torque_j[lane] }
-                    }
-                    None => {
-                        let fc = contact(kernel, p, pair, constants[k], &mut history[k * stride..(k + 1) * stride], dt, update, tally);
-                        PairOutput { force: fc.force_i, torque_i: fc.torque_i, torque_j: fc.torque_j }
-                    }
-                };
-                add_pair(force, torque, i, j, &fc);
+            let h = |l: usize| &history[ks[l] * stride..ks[l] * stride + 4];
+            let input = batch::Input {
+                delta: batch::gather3(|l| {
+                    let (xi, xj) = (p.x[ij[l].0], p.x[ij[l].1]);
+                    [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]]
+                }),
+                radius_i: X::gather(|l| p.radius[ij[l].0]),
+                radius_j: X::gather(|l| p.radius[ij[l].1]),
+                velocity_i: batch::gather3(|l| p.v[ij[l].0]),
+                velocity_j: batch::gather3(|l| p.v[ij[l].1]),
+                omega_i: batch::gather3(|l| p.omega[ij[l].0]),
+                omega_j: batch::gather3(|l| p.omega[ij[l].1]),
+                constants: batch::each3!(c => X::gather(|l| constants[ks[l]][c + 1])),
+                max_overlap: X::gather(|l| h(l)[0]),
+                shear: batch::gather3(|l| [h(l)[1], h(l)[2], h(l)[3]]),
+            };
+            let o = batch::contacts(params, &input, dt, rolling);
+            if o.valid {
+                let (f, ti, tj, s) = (batch::lane3(o.force_i), batch::lane3(o.torque_i), batch::lane3(o.torque_j), batch::lane3(o.shear));
+                let max_overlap = o.max_overlap.to_array();
+                for l in 0..X::N {
+                    let (k, (i, j)) = (ks[l], ij[l]);
+                    touched[k] = true;
+                    let h = &mut history[k * stride..k * stride + 4];
+                    h[0] = max_overlap[l];
+                    h[1..4].copy_from_slice(&[s[0][l], s[1][l], s[2][l]]);
+                    let out = PairOutput { force: [f[0][l], f[1][l], f[2][l]], torque_i: [ti[0][l], ti[1][l], ti[2][l]], torque_j: [tj[0][l], tj[1][l], tj[2][l]] };
+                    add_pair(force, torque, i, j, &out);
+                }
+            } else {
+                // An edge case in some lane (coincident centres, zero overlap): one by one.
+                for l in 0..X::N {
+                    let (k, (i, j)) = (ks[l], ij[l]);
+                    touched[k] = true;
+                    let fc = contact(kernel, p, pairs[k], constants[k], &mut history[k * stride..(k + 1) * stride], dt, update, tally);
+                    add_pair(force, torque, i, j, &PairOutput { force: fc.force_i, torque_i: fc.torque_i, torque_j: fc.torque_j });
+                }
             }
         }
     }
@@ -530,6 +564,28 @@ fn block_forces<K: ContactKernel, T: Tally<K>>(kernel: &K, p: &ParticleView, n: 
         let fc = contact(kernel, p, pair, constants[k], &mut history[k * stride..(k + 1) * stride], dt, update, tally);
         add_pair(force, torque, i, j, &PairOutput { force: fc.force_i, torque_i: fc.torque_i, torque_j: fc.torque_j });
     }
+}
+
+/// [`block_forces`] with the widest lanes this CPU runs: four (AVX) where the kernel has a
+/// batched form and the CPU has AVX, else two (SSE2).
+#[inline(always)]
+fn block_forces_widest<K: ContactKernel, T: Tally<K>>(wide: bool, kernel: &K, p: &ParticleView, n: usize, stride: usize, w: BlockWork, dt: f64, update: bool, tally: &mut T) {
+    #[cfg(target_arch = "x86_64")]
+    if wide {
+        // SAFETY: `wide` is `batch::wide_lanes()`: this CPU has AVX.
+        unsafe { block_forces_avx(kernel, p, n, stride, w, dt, update, tally) };
+        return;
+    }
+    let _ = wide;
+    block_forces::<batch::L2, K, T>(kernel, p, n, stride, w, dt, update, tally)
+}
+
+/// [`block_forces`] with four lanes, compiled for AVX (no FMA: the same bits as scalar code).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+#[allow(clippy::too_many_arguments)]
+fn block_forces_avx<K: ContactKernel, T: Tally<K>>(kernel: &K, p: &ParticleView, n: usize, stride: usize, w: BlockWork, dt: f64, update: bool, tally: &mut T) {
+    block_forces::<batch::L4, K, T>(kernel, p, n, stride, w, dt, update, tally)
 }
 
 /// A contact's force and torques added to particles i and j.
@@ -591,11 +647,12 @@ pub fn pair_forces<K: ContactKernel, T: Tally<K>>(kernel: &K, p: ParticleView, c
             work.push(BlockWork { pairs: bp, constants: bc, history: bh, touched: bt, active: ba, hits: &mut block.hits, force, torque });
         }
     }
+    let wide = update && kernel.batched() && !T::RECORDS && batch::wide_lanes();
     if !T::RECORDS && work.len() > 1 && rayon::current_num_threads() > 1 {
-        work.into_par_iter().for_each(|w| block_forces(kernel, &p, n, stride, w, dt, update, &mut ()));
+        work.into_par_iter().for_each(|w| block_forces_widest(wide, kernel, &p, n, stride, w, dt, update, &mut ()));
     } else {
         for w in work {
-            block_forces(kernel, &p, n, stride, w, dt, update, tally);
+            block_forces_widest(wide, kernel, &p, n, stride, w, dt, update, tally);
         }
     }
     for block in blocks.iter().skip(1) {
