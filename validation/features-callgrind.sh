@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # "Features a deck does not enable cost nothing", counted: eepa-dem's instructions per step
-# (callgrind, inclusive cost of one_step, 300 steps from the same settled packing so that the
+# (callgrind, inclusive cost of step::advance, 300 steps from the same settled packing so that the
 # variants still share nearly the same contacts) on the decks of
 #   cargo run --release -p eepa-dem --example bench_dense -- --features --repeat 0
 # and the instructions attributed to the rolling and tangential laws' source files. Instruction counts do not depend on the machine's load.
@@ -17,8 +17,8 @@ steps=300
 echo "variant,instructions_per_step,instructions_per_particle_step,rolling_rs,tangential_rs,contacts_at_end" > "$out"
 for i in 0 1 2 3 4 5; do
     sed "s/^run 1000\$/run $steps/; /^run 2000\$/d; /^run 10000\$/d" "$dir/in.feature$i" > "$dir/in.short$i"
-    ( cd "$dir" && RAYON_NUM_THREADS=1 valgrind --tool=callgrind --callgrind-out-file="$dir/cg.$i" --collect-atstart=no \
-        '--toggle-collect=*one_step*' "$root/target/release/eepa-dem" -in "in.short$i" -screen none \
+    ( cd "$dir" && valgrind --tool=callgrind --callgrind-out-file="$dir/cg.$i" --collect-atstart=no \
+        '--toggle-collect=*step::advance*' "$root/target/release/eepa-dem" -threads 1 -in "in.short$i" -screen none \
         -log "$dir/log.short$i" >/dev/null 2>&1 < /dev/null ) || { echo "variant $i failed, see $dir/log.short$i" >&2; exit 1; }
     ( cd "$dir" && callgrind_annotate --auto=no --threshold=100 "cg.$i" > "cg.$i.txt" 2>/dev/null )
     total=$(grep -m1 '^summary:' "$dir/cg.$i" | awk '{print $2}')

@@ -226,7 +226,7 @@ fn features(dir: &Path, dem: &Path, launcher: &Path, positions: &[[f64; 3]], ste
         for i in 0..VARIANTS.len() {
             let deck = format!("in.feature{i}");
             let mut c = Command::new(dem);
-            c.env("RAYON_NUM_THREADS", "1").args(["-in", &deck, "-screen", "none", "-log", "log.fdem"]);
+            c.args(["-threads", "1", "-in", &deck, "-screen", "none", "-log", "log.fdem"]);
             dem_t[i].push(timed(&mut c, dir, "log.fdem", "eepa-dem"));
             let mut c = Command::new(launcher);
             c.args(["-in", &deck, "-screen", "/dev/null", "-log", "log.flig"]);
@@ -354,7 +354,7 @@ fn main() {
     }
     for threads in ["1", "2"] {
         let mut c = Command::new(&dem);
-        c.env("RAYON_NUM_THREADS", threads).args(["-in", "in.bench", "-screen", "none", "-log", &format!("log.dem{threads}")]);
+        c.args(["-threads", threads, "-in", "in.bench", "-screen", "none", "-log", &format!("log.dem{threads}")]);
         engines.push((format!("eepa-dem ({threads} thread{})", if threads == "1" { "" } else { "s" }), c));
     }
     let log_of = |name: &str| if name.starts_with("LIGGGHTS") { "log.liggghts".to_string() } else { format!("log.dem{}", &name[10..11]) };

@@ -1,6 +1,7 @@
 //! The mini-solver's command line: `eepa-dem -in DECK [-var NAME VALUE ...] [-log FILE|none]
-//! [-screen FILE|none] [-echo STYLE] [-energy FILE]` runs a LIGGGHTS deck (`-energy`: the
-//! energy ledger, `step::energy`). Exit status 0 on success, 1 on a deck error (one line on
+//! [-screen FILE|none] [-echo STYLE] [-energy FILE] [-threads N]` runs a LIGGGHTS deck
+//! (`-energy`: the energy ledger, `step::energy`; `-threads`: the number of threads, by
+//! default rayon's: `RAYON_NUM_THREADS`, else one per core). Exit status 0 on success, 1 on a deck error (one line on
 //! stderr naming file, line, command and reason), 2 on a bad command line, 128 + N when signal
 //! N (SIGINT, SIGTERM) stopped it at the end of a step.
 //!
@@ -16,41 +17,62 @@ use eepa_deck::{CommandLine, Interpreter, OutputTarget};
 use crate::console::Output;
 use crate::Engine;
 
-/// Take eepa-dem's own `-energy FILE` out of the arguments (the rest are LIGGGHTS').
-fn energy_option(args: Vec<String>) -> Result<(Vec<String>, Option<String>), String> {
+/// eepa-dem's own options; the rest of the command line is LIGGGHTS'.
+#[derive(Debug, Default, PartialEq)]
+struct OwnOptions {
+    /// `-energy FILE`.
+    energy: Option<String>,
+    /// `-threads N`.
+    threads: Option<usize>,
+}
+
+/// Take eepa-dem's own options out of the arguments.
+fn own_options(args: Vec<String>) -> Result<(Vec<String>, OwnOptions), String> {
     let mut rest = Vec::with_capacity(args.len());
-    let mut energy = None;
+    let mut own = OwnOptions::default();
     let mut words = args.into_iter();
     while let Some(word) = words.next() {
-        if word == "-energy" {
-            let path = words.next().ok_or("ERROR: command line: '-energy' needs a file name")?;
-            energy = Some(path);
-        } else {
-            rest.push(word);
+        match word.as_str() {
+            "-energy" => own.energy = Some(words.next().ok_or("ERROR: command line: '-energy' needs a file name")?),
+            "-threads" => {
+                let n = words.next().ok_or("ERROR: command line: '-threads' needs a number of threads")?;
+                match n.parse::<usize>() {
+                    Ok(n) if n >= 1 => own.threads = Some(n),
+                    _ => return Err(format!("ERROR: command line: '-threads {n}': the number of threads is a whole number, at least 1")),
+                }
+            }
+            _ => rest.push(word),
         }
     }
-    Ok((rest, energy))
+    Ok((rest, own))
 }
 
 /// Runs the command line `args` (without the program's name) and returns the exit status.
 pub fn main(args: Vec<String>) -> ExitCode {
-    // The whole run happens on a worker of rayon's pool: a parallel pair loop then starts its
-    // first block on this thread at once and wakes only the other workers. Called from outside
-    // the pool, every step's pair loop would hand all its work over and wait for it.
-    match rayon::ThreadPoolBuilder::new().build() {
-        Ok(pool) => pool.install(|| run_command_line(args)),
-        Err(_) => run_command_line(args),
-    }
-}
-
-fn run_command_line(args: Vec<String>) -> ExitCode {
-    let (args, energy) = match energy_option(args) {
+    let (args, own) = match own_options(args) {
         Ok(parsed) => parsed,
         Err(e) => {
             eprintln!("{e}");
             return ExitCode::from(2);
         }
     };
+    // The whole run happens on a worker of rayon's pool: a parallel pair loop then starts its
+    // first block on this thread at once and wakes only the other workers. Called from outside
+    // the pool, every step's pair loop would hand all its work over and wait for it.
+    let mut pool = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = own.threads {
+        pool = pool.num_threads(n);
+    }
+    match pool.build() {
+        Ok(pool) => pool.install(|| run_command_line(args, own.energy)),
+        Err(e) => {
+            eprintln!("ERROR: command line: cannot start the threads: {e}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn run_command_line(args: Vec<String>, energy: Option<String>) -> ExitCode {
     let cli = match CommandLine::parse(args) {
         Ok(cli) => cli,
         Err(e) => {
@@ -59,8 +81,9 @@ fn run_command_line(args: Vec<String>) -> ExitCode {
         }
     };
     if cli.help {
-        println!("usage: eepa-dem -in DECK [-var NAME VALUE ...] [-log FILE|none] [-screen FILE|none] [-echo none|screen|log|both] [-energy FILE]");
+        println!("usage: eepa-dem -in DECK [-var NAME VALUE ...] [-log FILE|none] [-screen FILE|none] [-echo none|screen|log|both] [-energy FILE] [-threads N]");
         println!("  -energy FILE  energy bookkeeping: a CSV row every thermo step (kinetic, stored, dissipated, work in, residual)");
+        println!("  -threads N    run on N threads (default: RAYON_NUM_THREADS if set, else one per core); results are the same bits for any N");
         return ExitCode::SUCCESS;
     }
     let mut out = Output::default();
@@ -90,6 +113,8 @@ fn run_command_line(args: Vec<String>) -> ExitCode {
         out.progress = Some(crate::console::progress::Progress::default());
     }
     crate::signal::install();
+    let threads = rayon::current_num_threads();
+    out.line(&format!("eepa-dem {} (LIGGGHTS 3.8 decks), {threads} thread{}", env!("CARGO_PKG_VERSION"), if threads == 1 { "" } else { "s" }));
     let mut engine = Engine::new(out);
     if let Some(path) = energy {
         match crate::step::energy::Ledger::create(&path) {
@@ -125,5 +150,26 @@ fn run_command_line(args: Vec<String>) -> ExitCode {
                 s => ExitCode::from((128 + s) as u8),
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn words(s: &str) -> Vec<String> {
+        s.split_whitespace().map(String::from).collect()
+    }
+
+    #[test]
+    fn own_options_are_taken_out_and_checked() {
+        let (rest, own) = own_options(words("-in deck -threads 3 -energy e.csv -var a 1")).unwrap();
+        assert_eq!(rest, words("-in deck -var a 1"));
+        assert_eq!(own, OwnOptions { energy: Some("e.csv".into()), threads: Some(3) });
+        for bad in ["-threads 0", "-threads two", "-threads -1", "-threads 1.5"] {
+            let e = own_options(words(bad)).unwrap_err();
+            assert!(e.contains("'-threads") && e.contains("at least 1"), "{e}");
+        }
+        assert!(own_options(words("-in deck -threads")).unwrap_err().contains("needs a number"));
     }
 }
