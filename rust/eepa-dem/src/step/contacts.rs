@@ -20,8 +20,10 @@ pub use eepa_law::PairConstants;
 pub struct PairOutput {
     /// Force on i, N (j receives −force).
     pub force: Vec3,
-    /// Torque on i, then on j, N m.
-    pub torque: [Vec3; 2],
+    /// Torque on i, N m.
+    pub torque_i: Vec3,
+    /// Torque on j, N m.
+    pub torque_j: Vec3,
 }
 
 #[derive(Clone, Debug, Default)]
@@ -40,26 +42,23 @@ pub struct PairContacts {
     pub active: Vec<bool>,
     /// The pair list cut into blocks for the force loop (see `force::pair_forces`).
     pub blocks: Vec<Block>,
-    /// What each pair produced in the last force evaluation (valid where `active`; the
-    /// parallel force loop's).
-    pub out: Vec<PairOutput>,
-    /// The serial force loop's sums of one block, by particle.
-    pub scratch_force: Vec<Vec3>,
-    pub scratch_torque: Vec<Vec3>,
     /// For particle p, `incidence[incidence_start[p]..incidence_start[p+1]]` lists its pairs in
     /// ascending order, as `2·k` (p is i of pair k) or `2·k + 1` (p is j).
     pub incidence_start: Vec<u32>,
     pub incidence: Vec<u32>,
 }
 
-/// A run of consecutive listed pairs that the force loop evaluates on its own, and whose
-/// contributions to a particle it sums on their own (see `force::pair_forces`).
+/// A run of consecutive listed pairs that the force loop sums on its own.
 #[derive(Clone, Debug, Default)]
 pub struct Block {
     /// Its pairs, `pairs[range]` of the list.
     pub pairs: std::ops::Range<usize>,
     /// The particle indices its pairs touch lie in this range.
     pub touches: std::ops::Range<usize>,
+    /// Force and torque sums by particle index, valid over `touches` (unused by block 0,
+    /// which sums straight into the particles' arrays).
+    pub force: Vec<Vec3>,
+    pub torque: Vec<Vec3>,
     /// Scratch: the block's overlapping pairs in the current evaluation.
     pub hits: Vec<u32>,
 }
@@ -72,10 +71,11 @@ pub fn blocks(pairs: &[[u32; 2]], target: usize) -> Vec<Block> {
     let mut start = 0;
     for b in 0..count {
         let end = pairs.len() * (b + 1) / count;
-        let slice = &pairs[start..end];
+        let range = start..end;
+        let slice = &pairs[range.clone()];
         let first = slice.first().map_or(0, |p| p[0] as usize);
         let last = slice.iter().map(|p| p[1] as usize).max().map_or(first, |m| m + 1);
-        out.push(Block { pairs: start..end, touches: first..last, hits: Vec::new() });
+        out.push(Block { pairs: range, touches: first..last, force: Vec::new(), torque: Vec::new(), hits: Vec::new() });
         start = end;
     }
     out
@@ -161,7 +161,6 @@ impl PairContacts {
             }
         }
         self.active = vec![false; pairs.len()];
-        self.out = vec![PairOutput::default(); pairs.len()];
         self.blocks = blocks(&pairs, BLOCK_PAIRS);
         self.constants.clear();
         self.pairs = pairs;

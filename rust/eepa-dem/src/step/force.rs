@@ -472,7 +472,7 @@ pub fn pair_constants<K: ContactKernel>(kernel: &K, p: ParticleView, contacts: &
     }));
 }
 
-/// One block's share of the pair arrays.
+/// One block's share of the pair arrays, and where its sums go (indexed by particle).
 struct BlockWork<'a> {
     pairs: &'a [[u32; 2]],
     constants: &'a [PairConstants],
@@ -480,52 +480,16 @@ struct BlockWork<'a> {
     touched: &'a mut [bool],
     active: &'a mut [bool],
     hits: &'a mut Vec<u32>,
-}
-
-/// Where a block's contact outputs go.
-trait Sink {
-    /// Pair k of the block (particles i, j) produced `o`.
-    fn put(&mut self, k: usize, i: usize, j: usize, o: PairOutput);
-}
-
-/// Kept per pair (the block's share of `PairContacts::out`), for the particles to gather.
-struct PairSink<'a>(&'a mut [PairOutput]);
-
-impl Sink for PairSink<'_> {
-    #[inline(always)]
-    fn put(&mut self, k: usize, _: usize, _: usize, o: PairOutput) {
-        self.0[k] = o;
-    }
-}
-
-/// Added to per-particle sums at once (both arrays cut to the particle count).
-struct SumSink<'a> {
     force: &'a mut [Vec3],
     torque: &'a mut [Vec3],
 }
 
-impl Sink for SumSink<'_> {
-    #[inline(always)]
-    fn put(&mut self, _: usize, i: usize, j: usize, o: PairOutput) {
-        let (fi, ti) = (&mut self.force[i], &mut self.torque[i]);
-        for d in 0..3 {
-            fi[d] += o.force[d];
-            ti[d] += o.torque[0][d];
-        }
-        let (fj, tj) = (&mut self.force[j], &mut self.torque[j]);
-        for d in 0..3 {
-            fj[d] += -o.force[d];
-            tj[d] += o.torque[1][d];
-        }
-    }
-}
-
-/// The contacts of one block, each pair's output in `out` (touching pairs only: `active`),
-/// with batches of `X::N` contacts where the kernel has a batched form.
+/// The contacts of one block, summed in ascending pair order into its accumulators, with
+/// batches of `X::N` contacts where the kernel has a batched form.
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn block_forces<X: batch::Lanes, K: ContactKernel, T: Tally<K>, S: Sink>(kernel: &K, p: &ParticleView, n: usize, stride: usize, w: BlockWork, out: &mut S, dt: f64, update: bool, tally: &mut T) {
-    let BlockWork { pairs, constants, history, touched, active, hits } = w;
+fn block_forces<X: batch::Lanes, K: ContactKernel, T: Tally<K>>(kernel: &K, p: &ParticleView, n: usize, stride: usize, w: BlockWork, dt: f64, update: bool, tally: &mut T) {
+    let BlockWork { pairs, constants, history, touched, active, hits, force, torque } = w;
+    let (force, torque) = (&mut force[..n], &mut torque[..n]);
     touching_pairs(p, pairs, active, hits);
     let mut scalar_from = 0;
     // The batched form has no per-contact kinematics to show a tally: it runs untallied only.
@@ -576,14 +540,16 @@ fn block_forces<X: batch::Lanes, K: ContactKernel, T: Tally<K>, S: Sink>(kernel:
                     let h = &mut history[k * stride..k * stride + 4];
                     h[0] = max_overlap[l];
                     h[1..4].copy_from_slice(&[s[0][l], s[1][l], s[2][l]]);
-                    out.put(k, i, j, PairOutput { force: [f[0][l], f[1][l], f[2][l]], torque: [[ti[0][l], ti[1][l], ti[2][l]], [tj[0][l], tj[1][l], tj[2][l]]] });
+                    let out = PairOutput { force: [f[0][l], f[1][l], f[2][l]], torque_i: [ti[0][l], ti[1][l], ti[2][l]], torque_j: [tj[0][l], tj[1][l], tj[2][l]] };
+                    add_pair(force, torque, i, j, &out);
                 }
             } else {
                 // An edge case in some lane (coincident centres, zero overlap): one by one.
-                for (&k, &(i, j)) in ks[..X::N].iter().zip(&ij) {
+                for l in 0..X::N {
+                    let (k, (i, j)) = (ks[l], ij[l]);
                     touched[k] = true;
                     let fc = contact(kernel, p, pairs[k], constants[k], &mut history[k * stride..(k + 1) * stride], dt, update, tally);
-                    out.put(k, i, j, PairOutput { force: fc.force_i, torque: [fc.torque_i, fc.torque_j] });
+                    add_pair(force, torque, i, j, &PairOutput { force: fc.force_i, torque_i: fc.torque_i, torque_j: fc.torque_j });
                 }
             }
         }
@@ -596,153 +562,108 @@ fn block_forces<X: batch::Lanes, K: ContactKernel, T: Tally<K>, S: Sink>(kernel:
         assert!(i < n && j < n);
         touched[k] = true;
         let fc = contact(kernel, p, pair, constants[k], &mut history[k * stride..(k + 1) * stride], dt, update, tally);
-        out.put(k, i, j, PairOutput { force: fc.force_i, torque: [fc.torque_i, fc.torque_j] });
+        add_pair(force, torque, i, j, &PairOutput { force: fc.force_i, torque_i: fc.torque_i, torque_j: fc.torque_j });
     }
 }
 
 /// [`block_forces`] with the widest lanes this CPU runs: four (AVX) where the kernel has a
 /// batched form and the CPU has AVX, else two (SSE2).
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn block_forces_widest<K: ContactKernel, T: Tally<K>, S: Sink>(wide: bool, kernel: &K, p: &ParticleView, n: usize, stride: usize, w: BlockWork, out: &mut S, dt: f64, update: bool, tally: &mut T) {
+fn block_forces_widest<K: ContactKernel, T: Tally<K>>(wide: bool, kernel: &K, p: &ParticleView, n: usize, stride: usize, w: BlockWork, dt: f64, update: bool, tally: &mut T) {
     #[cfg(target_arch = "x86_64")]
     if wide {
         // SAFETY: `wide` is `batch::wide_lanes()`: this CPU has AVX.
-        unsafe { block_forces_avx(kernel, p, n, stride, w, out, dt, update, tally) };
+        unsafe { block_forces_avx(kernel, p, n, stride, w, dt, update, tally) };
         return;
     }
     let _ = wide;
-    block_forces::<batch::L2, K, T, S>(kernel, p, n, stride, w, out, dt, update, tally)
+    block_forces::<batch::L2, K, T>(kernel, p, n, stride, w, dt, update, tally)
 }
 
 /// [`block_forces`] with four lanes, compiled for AVX (no FMA: the same bits as scalar code).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
 #[allow(clippy::too_many_arguments)]
-fn block_forces_avx<K: ContactKernel, T: Tally<K>, S: Sink>(kernel: &K, p: &ParticleView, n: usize, stride: usize, w: BlockWork, out: &mut S, dt: f64, update: bool, tally: &mut T) {
-    block_forces::<batch::L4, K, T, S>(kernel, p, n, stride, w, out, dt, update, tally)
+fn block_forces_avx<K: ContactKernel, T: Tally<K>>(kernel: &K, p: &ParticleView, n: usize, stride: usize, w: BlockWork, dt: f64, update: bool, tally: &mut T) {
+    block_forces::<batch::L4, K, T>(kernel, p, n, stride, w, dt, update, tally)
 }
 
-/// Particle p's sums of its contacts (`entries`: its incidence list, ascending pair order),
-/// added to `force` and `torque` (zeros: pair forces come first): each block's contributions
-/// summed from zero in pair order, the blocks' sums added in block order. `ends[b]` is block
-/// b's end in the pair list.
-///
-/// Branch-free per contact: a pair that does not touch contributes +0 (its output is masked),
-/// and j's force is i's with the sign bit flipped. Neither changes a bit of the sums: they
-/// start at +0 and a sum that starts at +0 never becomes −0, and x + (±0) = x for x ≠ −0.
+/// A contact's force and torques added to particles i and j.
 #[inline(always)]
-fn gather_particle(entries: &[u32], ends: &[usize], active: &[bool], out: &[PairOutput], force: &mut Vec3, torque: &mut Vec3) {
-    let (mut f, mut t) = (*force, *torque);
-    let (mut pf, mut pt) = ([0.0; 3], [0.0; 3]);
-    let mut block = 0;
-    let mut end = ends[0];
-    for &e in entries {
-        let k = (e >> 1) as usize;
-        if k >= end {
-            for d in 0..3 {
-                f[d] += pf[d];
-                t[d] += pt[d];
-            }
-            (pf, pt) = ([0.0; 3], [0.0; 3]);
-            while k >= ends[block] {
-                block += 1;
-            }
-            end = ends[block];
-        }
-        let keep = 0u64.wrapping_sub(active[k] as u64);
-        let role = (e & 1) as usize;
-        let sign = (role as u64) << 63;
-        let o = &out[k];
-        for d in 0..3 {
-            pf[d] += f64::from_bits((o.force[d].to_bits() & keep) ^ sign);
-            pt[d] += f64::from_bits(o.torque[role][d].to_bits() & keep);
-        }
-    }
+fn add_pair(force: &mut [Vec3], torque: &mut [Vec3], i: usize, j: usize, o: &PairOutput) {
+    let (fi, ti) = (&mut force[i], &mut torque[i]);
     for d in 0..3 {
-        f[d] += pf[d];
-        t[d] += pt[d];
+        fi[d] += o.force[d];
+        ti[d] += o.torque_i[d];
     }
-    (*force, *torque) = (f, t);
+    let (fj, tj) = (&mut force[j], &mut torque[j]);
+    for d in 0..3 {
+        fj[d] += -o.force[d];
+        tj[d] += o.torque_j[d];
+    }
 }
-
-/// Particles per parallel task of the gather.
-const GATHER_CHUNK: usize = 512;
 
 /// The pair style's forces, added to `f` and `torque` (which hold zeros: pair forces come
 /// first in a step).
 ///
 /// The summation order is fixed by the pair list alone, never by the thread count, so every
-/// thread count gives the same bits. The list is cut into blocks of about
-/// [`BLOCK_PAIRS`](crate::step::contacts::BLOCK_PAIRS) pairs ([`PairContacts::blocks`]); a
-/// particle's contributions from one block are summed from zero in pair order, and the
-/// blocks' sums added in block order. Two ways to that one order:
-/// - serial (one thread, or a recording `tally`: the energy ledger sees every contact, block
-///   by block in order): block 0 adds straight into `f` and `torque`, every later block into
-///   a scratch sum (zeroed over the particles it touches) that is then added;
-/// - parallel: the blocks' contacts are evaluated in parallel, each pair's output kept, then
-///   every particle gathers its own ([`gather_particle`]), in parallel over particles.
-///
-/// A deck of fewer than [`BLOCK_PAIRS`](crate::step::contacts::BLOCK_PAIRS) pairs has one
-/// block and LIGGGHTS' own order (each particle's pairs in list order).
+/// thread count gives the same bits: the list is cut into blocks of about [`BLOCK_PAIRS`](crate::step::contacts::BLOCK_PAIRS)
+/// pairs ([`PairContacts::blocks`]); block 0 sums into `f` and `torque` directly, every other
+/// block into its own buffer (zeroed over the particles it touches), in ascending pair order;
+/// the buffers are then added to `f` and `torque` in block order. Blocks run in parallel when
+/// rayon has more than one thread and the tally records nothing; a deck of fewer than
+/// [`BLOCK_PAIRS`](crate::step::contacts::BLOCK_PAIRS) pairs has one block and LIGGGHTS' own order (each particle's pairs in list
+/// order). A recording `tally` (the energy ledger) sees every contact, block by block in order.
 pub fn pair_forces<K: ContactKernel, T: Tally<K>>(kernel: &K, p: ParticleView, contacts: &mut PairContacts, f: &mut [Vec3], torque: &mut [Vec3], dt: f64, update: bool, tally: &mut T) {
     let (p, n) = p.trimmed();
     let stride = contacts.stride;
-    let PairContacts { pairs, constants, history, touched, active, blocks, out, incidence_start, incidence, scratch_force, scratch_torque, .. } = contacts;
+    let PairContacts { pairs, constants, history, touched, active, blocks, .. } = contacts;
     let f = &mut f[..n];
     let torque = &mut torque[..n];
     // Cut every per-pair array at the block boundaries.
     let mut work = Vec::with_capacity(blocks.len());
-    let mut ends = Vec::with_capacity(blocks.len() + 1);
     {
         let (mut pairs, mut constants) = (&pairs[..], &constants[..]);
-        let (mut history, mut touched, mut active, mut out) = (&mut history[..], &mut touched[..], &mut active[..], &mut out[..]);
+        let (mut history, mut touched, mut active) = (&mut history[..], &mut touched[..], &mut active[..]);
+        let mut direct = Some((&mut *f, &mut *torque));
         for block in blocks.iter_mut() {
             let len = block.pairs.len();
-            ends.push(block.pairs.end);
             let (bp, rp) = pairs.split_at(len);
             let (bc, rc) = constants.split_at(len);
             let (bh, rh) = std::mem::take(&mut history).split_at_mut(len * stride);
             let (bt, rt) = std::mem::take(&mut touched).split_at_mut(len);
             let (ba, ra) = std::mem::take(&mut active).split_at_mut(len);
-            let (bo, ro) = std::mem::take(&mut out).split_at_mut(len);
-            (pairs, constants, history, touched, active, out) = (rp, rc, rh, rt, ra, ro);
-            work.push((BlockWork { pairs: bp, constants: bc, history: bh, touched: bt, active: ba, hits: &mut block.hits }, PairSink(bo), block.touches.clone()));
-        }
-    }
-    // Past the last block (a pair index never reaches it).
-    ends.push(usize::MAX);
-    let wide = update && kernel.batched() && !T::RECORDS && batch::wide_lanes();
-    let parallel = !T::RECORDS && rayon::current_num_threads() > 1 && work.len() > 1 && incidence_start.len() == n + 1;
-    if !parallel {
-        scratch_force.resize(n, [0.0; 3]);
-        scratch_torque.resize(n, [0.0; 3]);
-        for (b, (w, _, touches)) in work.into_iter().enumerate() {
-            if b == 0 {
-                block_forces_widest(wide, kernel, &p, n, stride, w, &mut SumSink { force: f, torque }, dt, update, tally);
-                continue;
-            }
-            let touches = touches.start.min(n)..touches.end.min(n);
-            scratch_force[touches.clone()].iter_mut().for_each(|v| *v = [0.0; 3]);
-            scratch_torque[touches.clone()].iter_mut().for_each(|v| *v = [0.0; 3]);
-            block_forces_widest(wide, kernel, &p, n, stride, w, &mut SumSink { force: &mut scratch_force[..n], torque: &mut scratch_torque[..n] }, dt, update, tally);
-            for ((fq, tq), (bf, bt)) in f[touches.clone()].iter_mut().zip(&mut torque[touches.clone()]).zip(scratch_force[touches.clone()].iter().zip(&scratch_torque[touches])) {
-                for d in 0..3 {
-                    fq[d] += bf[d];
-                    tq[d] += bt[d];
+            (pairs, constants, history, touched, active) = (rp, rc, rh, rt, ra);
+            let (force, torque) = match direct.take() {
+                Some((f, t)) => (f, t),
+                None => {
+                    block.force.resize(n, [0.0; 3]);
+                    block.torque.resize(n, [0.0; 3]);
+                    block.force[block.touches.clone()].iter_mut().for_each(|v| *v = [0.0; 3]);
+                    block.torque[block.touches.clone()].iter_mut().for_each(|v| *v = [0.0; 3]);
+                    (&mut block.force[..], &mut block.torque[..])
                 }
+            };
+            work.push(BlockWork { pairs: bp, constants: bc, history: bh, touched: bt, active: ba, hits: &mut block.hits, force, torque });
+        }
+    }
+    let wide = update && kernel.batched() && !T::RECORDS && batch::wide_lanes();
+    if !T::RECORDS && work.len() > 1 && rayon::current_num_threads() > 1 {
+        work.into_par_iter().for_each(|w| block_forces_widest(wide, kernel, &p, n, stride, w, dt, update, &mut ()));
+    } else {
+        for w in work {
+            block_forces_widest(wide, kernel, &p, n, stride, w, dt, update, tally);
+        }
+    }
+    for block in blocks.iter().skip(1) {
+        let range = block.touches.clone();
+        for ((fq, tq), (bf, bt)) in f[range.clone()].iter_mut().zip(&mut torque[range.clone()]).zip(block.force[range.clone()].iter().zip(&block.torque[range])) {
+            for d in 0..3 {
+                fq[d] += bf[d];
+                tq[d] += bt[d];
             }
         }
-        return;
     }
-    work.into_par_iter().for_each(|(w, mut sink, _)| block_forces_widest(wide, kernel, &p, n, stride, w, &mut sink, dt, update, &mut ()));
-    let (active, out, ends) = (&active[..], &out[..], &ends[..]);
-    let entries = |q: usize| &incidence[incidence_start[q] as usize..incidence_start[q + 1] as usize];
-    f.par_chunks_mut(GATHER_CHUNK).zip(torque.par_chunks_mut(GATHER_CHUNK)).enumerate().for_each(|(c, (fc, tc))| {
-        for (q, (fq, tq)) in fc.iter_mut().zip(tc.iter_mut()).enumerate() {
-            gather_particle(entries(c * GATHER_CHUNK + q), ends, active, out, fq, tq);
-        }
-    });
 }
 
 #[cfg(test)]
