@@ -1,7 +1,6 @@
 //! Results do not depend on the number of threads: a deck large enough for the parallel pair
 //! loop (more than 4096 listed pairs) gives bit-identical dumps with 1 and 2 rayon threads, for
-//! both batched laws (`edinburgh/stiffness` with `cdt`, `eepa` with `edem`). One thread sums
-//! the blocks serially, two gather per particle: the test holds the two to the same bits.
+//! both batched laws (`edinburgh/stiffness` with `cdt`, `eepa` with `edem`).
 
 mod common;
 

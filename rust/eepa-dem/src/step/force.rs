@@ -418,20 +418,23 @@ fn overlaps(p: &ParticleView, pair: [u32; 2]) -> bool {
     rsq < radsum * radsum
 }
 
-/// The indices of the overlapping pairs of `pairs`, ascending, and every pair's `active`
-/// flag. A branch-free pass: most listed pairs are not touching, and a mispredicted branch
-/// per pair costs more than the test.
-fn touching_pairs(p: &ParticleView, pairs: &[[u32; 2]], active: &mut [bool], out: &mut Vec<u32>) {
-    out.clear();
-    out.resize(pairs.len(), 0);
+/// The indices of the overlapping pairs of `pairs`, ascending (`out`'s first elements; the
+/// count is returned), and every pair's `active` flag. A branch-free pass: most listed pairs
+/// are not touching, and a mispredicted branch per pair costs more than the test. `out` only
+/// grows: what lies past the count is left over from earlier evaluations.
+fn touching_pairs<'o>(p: &ParticleView, pairs: &[[u32; 2]], active: &mut [bool], out: &'o mut Vec<u32>) -> &'o [u32] {
+    if out.len() < pairs.len() {
+        out.resize(pairs.len(), 0);
+    }
+    let slots = &mut out[..pairs.len()];
     let mut n = 0;
     for (k, (pair, a)) in pairs.iter().zip(active.iter_mut()).enumerate() {
         let hit = overlaps(p, *pair);
         *a = hit;
-        out[n] = k as u32;
+        slots[n] = k as u32;
         n += hit as usize;
     }
-    out.truncate(n);
+    &out[..n]
 }
 
 /// The contact of overlapping pair `pair` (both indices < the view's length), shown to `tally`.
@@ -490,7 +493,7 @@ struct BlockWork<'a> {
 fn block_forces<X: batch::Lanes, K: ContactKernel, T: Tally<K>>(kernel: &K, p: &ParticleView, n: usize, stride: usize, w: BlockWork, dt: f64, update: bool, tally: &mut T) {
     let BlockWork { pairs, constants, history, touched, active, hits, force, torque } = w;
     let (force, torque) = (&mut force[..n], &mut torque[..n]);
-    touching_pairs(p, pairs, active, hits);
+    let hits = touching_pairs(p, pairs, active, hits);
     let mut scalar_from = 0;
     // The batched form has no per-contact kinematics to show a tally: it runs untallied only.
     if update && kernel.batched() && !T::RECORDS && stride >= 4 {
@@ -609,7 +612,7 @@ fn add_pair(force: &mut [Vec3], torque: &mut [Vec3], i: usize, j: usize, o: &Pai
 /// The summation order is fixed by the pair list alone, never by the thread count, so every
 /// thread count gives the same bits: the list is cut into blocks of about [`BLOCK_PAIRS`](crate::step::contacts::BLOCK_PAIRS)
 /// pairs ([`PairContacts::blocks`]); block 0 sums into `f` and `torque` directly, every other
-/// block into its own buffer (zeroed over the particles it touches), in ascending pair order;
+/// block into its own buffer (all zeros between evaluations), in ascending pair order;
 /// the buffers are then added to `f` and `torque` in block order. Blocks run in parallel when
 /// rayon has more than one thread and the tally records nothing; a deck of fewer than
 /// [`BLOCK_PAIRS`](crate::step::contacts::BLOCK_PAIRS) pairs has one block and LIGGGHTS' own order (each particle's pairs in list
@@ -637,10 +640,9 @@ pub fn pair_forces<K: ContactKernel, T: Tally<K>>(kernel: &K, p: ParticleView, c
             let (force, torque) = match direct.take() {
                 Some((f, t)) => (f, t),
                 None => {
+                    // Zeros: new entries are, and the sums below clear what they add.
                     block.force.resize(n, [0.0; 3]);
                     block.torque.resize(n, [0.0; 3]);
-                    block.force[block.touches.clone()].iter_mut().for_each(|v| *v = [0.0; 3]);
-                    block.torque[block.touches.clone()].iter_mut().for_each(|v| *v = [0.0; 3]);
                     (&mut block.force[..], &mut block.torque[..])
                 }
             };
@@ -655,13 +657,16 @@ pub fn pair_forces<K: ContactKernel, T: Tally<K>>(kernel: &K, p: ParticleView, c
             block_forces_widest(wide, kernel, &p, n, stride, w, dt, update, tally);
         }
     }
-    for block in blocks.iter().skip(1) {
+    // Each block's sums added and cleared in one pass (a block writes only within `touches`),
+    // so that its buffers hold zeros for the next evaluation without a separate fill.
+    for block in blocks.iter_mut().skip(1) {
         let range = block.touches.clone();
-        for ((fq, tq), (bf, bt)) in f[range.clone()].iter_mut().zip(&mut torque[range.clone()]).zip(block.force[range.clone()].iter().zip(&block.torque[range])) {
+        for ((fq, tq), (bf, bt)) in f[range.clone()].iter_mut().zip(&mut torque[range.clone()]).zip(block.force[range.clone()].iter_mut().zip(&mut block.torque[range])) {
             for d in 0..3 {
                 fq[d] += bf[d];
                 tq[d] += bt[d];
             }
+            (*bf, *bt) = ([0.0; 3], [0.0; 3]);
         }
     }
 }
