@@ -406,15 +406,31 @@ impl<'a> ParticleView<'a> {
     }
 }
 
-/// Whether listed pair `pair` overlaps (rsq < (Ri + Rj)²), without branching.
+/// `a[i]` without a bounds check: the pair loop checks every index of a block once
+/// ([`touching_pairs`]) instead of at each of the dozen arrays a contact reads.
+///
+/// # Safety
+/// `i < a.len()`.
 #[inline(always)]
-fn overlaps(p: &ParticleView, pair: [u32; 2]) -> bool {
+unsafe fn at<T: Copy>(a: &[T], i: usize) -> T {
+    debug_assert!(i < a.len());
+    // SAFETY: the caller's contract.
+    unsafe { *a.get_unchecked(i) }
+}
+
+/// Whether listed pair `pair` overlaps (rsq < (Ri + Rj)²), without branching.
+///
+/// # Safety
+/// Both indices of `pair` are below the view's length (and the view is `trimmed`: every array
+/// has that length).
+#[inline(always)]
+unsafe fn overlaps(p: &ParticleView, pair: [u32; 2]) -> bool {
     let (i, j) = (pair[0] as usize, pair[1] as usize);
-    let xi = p.x[i];
-    let xj = p.x[j];
+    // SAFETY: the caller's contract.
+    let (xi, xj, ri, rj) = unsafe { (at(p.x, i), at(p.x, j), at(p.radius, i), at(p.radius, j)) };
     let d = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
     let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-    let radsum = p.radius[i] + p.radius[j];
+    let radsum = ri + rj;
     rsq < radsum * radsum
 }
 
@@ -422,14 +438,20 @@ fn overlaps(p: &ParticleView, pair: [u32; 2]) -> bool {
 /// count is returned), and every pair's `active` flag. A branch-free pass: most listed pairs
 /// are not touching, and a mispredicted branch per pair costs more than the test. `out` only
 /// grows: what lies past the count is left over from earlier evaluations.
+///
+/// Panics unless every index of `pairs` is below the (trimmed) view's length: the check the
+/// block's unchecked reads rely on.
 fn touching_pairs<'o>(p: &ParticleView, pairs: &[[u32; 2]], active: &mut [bool], out: &'o mut Vec<u32>) -> &'o [u32] {
+    let largest = pairs.iter().fold(0, |m, q| m.max(q[0]).max(q[1]));
+    assert!(pairs.is_empty() || (largest as usize) < p.x.len(), "pair list of particle {largest}, but {} particles", p.x.len());
     if out.len() < pairs.len() {
         out.resize(pairs.len(), 0);
     }
     let slots = &mut out[..pairs.len()];
     let mut n = 0;
     for (k, (pair, a)) in pairs.iter().zip(active.iter_mut()).enumerate() {
-        let hit = overlaps(p, *pair);
+        // SAFETY: both indices are at most `largest` < the view's length (asserted above).
+        let hit = unsafe { overlaps(p, *pair) };
         *a = hit;
         slots[n] = k as u32;
         n += hit as usize;
@@ -505,8 +527,9 @@ fn block_forces<X: batch::Lanes, K: ContactKernel, T: Tally<K>>(kernel: &K, p: &
         for ks in batches {
             let ks: [usize; 4] = std::array::from_fn(|l| ks[l.min(X::N - 1)] as usize);
             let ij: [(usize, usize); 4] = ks.map(|k| (pairs[k][0] as usize, pairs[k][1] as usize));
-            assert!(ij.iter().all(|&(i, j)| i < n && j < n));
-            let types = ij.map(|(i, j)| (p.kind[i], p.kind[j]));
+            // SAFETY (this and the gathers below): i and j index a pair of the block, which
+            // `touching_pairs` checked to be below n, the length of every array of the view.
+            let types = ij.map(|(i, j)| unsafe { (at(p.kind, i), at(p.kind, j)) });
             let uniform = types[..X::N].iter().all(|t| *t == types[0]);
             let mixed;
             let params = match &last {
@@ -520,15 +543,15 @@ fn block_forces<X: batch::Lanes, K: ContactKernel, T: Tally<K>>(kernel: &K, p: &
             let h = |l: usize| &history[ks[l] * stride..ks[l] * stride + 4];
             let input = batch::Input {
                 delta: batch::gather3(|l| {
-                    let (xi, xj) = (p.x[ij[l].0], p.x[ij[l].1]);
+                    let (xi, xj) = unsafe { (at(p.x, ij[l].0), at(p.x, ij[l].1)) };
                     [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]]
                 }),
-                radius_i: X::gather(|l| p.radius[ij[l].0]),
-                radius_j: X::gather(|l| p.radius[ij[l].1]),
-                velocity_i: batch::gather3(|l| p.v[ij[l].0]),
-                velocity_j: batch::gather3(|l| p.v[ij[l].1]),
-                omega_i: batch::gather3(|l| p.omega[ij[l].0]),
-                omega_j: batch::gather3(|l| p.omega[ij[l].1]),
+                radius_i: X::gather(|l| unsafe { at(p.radius, ij[l].0) }),
+                radius_j: X::gather(|l| unsafe { at(p.radius, ij[l].1) }),
+                velocity_i: batch::gather3(|l| unsafe { at(p.v, ij[l].0) }),
+                velocity_j: batch::gather3(|l| unsafe { at(p.v, ij[l].1) }),
+                omega_i: batch::gather3(|l| unsafe { at(p.omega, ij[l].0) }),
+                omega_j: batch::gather3(|l| unsafe { at(p.omega, ij[l].1) }),
                 constants: batch::each3!(c => X::gather(|l| constants[ks[l]][c + 1])),
                 max_overlap: X::gather(|l| h(l)[0]),
                 shear: batch::gather3(|l| [h(l)[1], h(l)[2], h(l)[3]]),
@@ -544,7 +567,8 @@ fn block_forces<X: batch::Lanes, K: ContactKernel, T: Tally<K>>(kernel: &K, p: &
                     h[0] = max_overlap[l];
                     h[1..4].copy_from_slice(&[s[0][l], s[1][l], s[2][l]]);
                     let out = PairOutput { force: [f[0][l], f[1][l], f[2][l]], torque_i: [ti[0][l], ti[1][l], ti[2][l]], torque_j: [tj[0][l], tj[1][l], tj[2][l]] };
-                    add_pair(force, torque, i, j, &out);
+                    // SAFETY: i, j < n (see above); `force` and `torque` have length n.
+                    unsafe { add_pair_unchecked(force, torque, i, j, &out) };
                 }
             } else {
                 // An edge case in some lane (coincident centres, zero overlap): one by one.
@@ -589,6 +613,27 @@ fn block_forces_widest<K: ContactKernel, T: Tally<K>>(wide: bool, kernel: &K, p:
 #[allow(clippy::too_many_arguments)]
 fn block_forces_avx<K: ContactKernel, T: Tally<K>>(kernel: &K, p: &ParticleView, n: usize, stride: usize, w: BlockWork, dt: f64, update: bool, tally: &mut T) {
     block_forces::<batch::L4, K, T>(kernel, p, n, stride, w, dt, update, tally)
+}
+
+/// [`add_pair`] without bounds checks.
+///
+/// # Safety
+/// `i` and `j` are below the length of both `force` and `torque`.
+#[inline(always)]
+unsafe fn add_pair_unchecked(force: &mut [Vec3], torque: &mut [Vec3], i: usize, j: usize, o: &PairOutput) {
+    debug_assert!(i < force.len() && j < force.len() && i < torque.len() && j < torque.len());
+    // SAFETY: the caller's contract.
+    let (fi, ti) = unsafe { (force.get_unchecked_mut(i), torque.get_unchecked_mut(i)) };
+    for d in 0..3 {
+        fi[d] += o.force[d];
+        ti[d] += o.torque_i[d];
+    }
+    // SAFETY: the caller's contract.
+    let (fj, tj) = unsafe { (force.get_unchecked_mut(j), torque.get_unchecked_mut(j)) };
+    for d in 0..3 {
+        fj[d] += -o.force[d];
+        tj[d] += o.torque_j[d];
+    }
 }
 
 /// A contact's force and torques added to particles i and j.
