@@ -9,7 +9,7 @@ use rayon::prelude::*;
 
 use crate::scene::particles::{Particles, INERTIA};
 
-const PARALLEL_MIN: usize = 8192;
+const PARALLEL_MIN: usize = 1024;
 
 /// The half-step factors, in LIGGGHTS' arithmetic.
 #[derive(Clone, Copy, Debug)]
@@ -86,7 +86,7 @@ pub fn initial_integrate(p: &mut Particles, groupbit: u32, dt: f64, cache: &mut 
             }
         }
     } else {
-        x.par_iter_mut().zip(v.par_iter_mut()).zip(omega.par_iter_mut()).enumerate().for_each(|(i, ((x, v), omega))| {
+        x.par_iter_mut().zip(v.par_iter_mut()).zip(omega.par_iter_mut()).enumerate().with_min_len(PARALLEL_MIN / 2).for_each(|(i, ((x, v), omega))| {
             if all || mask[i] & groupbit != 0 {
                 one(x, v, omega, &f[i], &torque[i], dtfm[i], dtirotate[i], dtv);
             }
@@ -110,7 +110,7 @@ pub fn final_integrate(p: &mut Particles, groupbit: u32, dt: f64, cache: &mut Ca
             }
         }
     } else {
-        v.par_iter_mut().zip(omega.par_iter_mut()).enumerate().for_each(|(i, (v, omega))| {
+        v.par_iter_mut().zip(omega.par_iter_mut()).enumerate().with_min_len(PARALLEL_MIN / 2).for_each(|(i, (v, omega))| {
             if all || mask[i] & groupbit != 0 {
                 kick(v, &f[i], dtfm[i]);
                 kick(omega, &torque[i], dtirotate[i]);
