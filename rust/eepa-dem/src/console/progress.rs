@@ -1,4 +1,5 @@
 //! The progress line on stderr: step, simulated time, particles and particle-steps per second,
+//! and how far the current `run` is (percent, and the time left at the run's pace so far),
 //! redrawn in place at most four times a second once a deck has been stepping for a second.
 //! Only when stderr is a terminal; screen and log lines clear it before they are written, so
 //! it never ends up inside other output. `EEPA_DEM_PROGRESS_AFTER=SECONDS` changes the quiet
@@ -21,7 +22,37 @@ pub struct Progress {
     particle_steps: f64,
     /// When the line was last drawn and the particle-steps then (for the rate).
     last: Option<(Instant, f64)>,
+    /// The current run: its first and last step, and when it started stepping.
+    run: Option<(u64, u64, Instant)>,
     drawn: bool,
+}
+
+/// How far a run is.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RunShare {
+    /// Of the run's steps, the share done (0 to 1).
+    pub done: f64,
+    /// Time left at the run's pace so far, s.
+    pub left: f64,
+}
+
+/// The progress line's text.
+pub fn render(step: u64, time: f64, particles: usize, rate: f64, run: Option<RunShare>) -> String {
+    let mut line = format!("step {step}  t = {} s  {particles} particles  {} particle-steps/s", eepa_deck::format_g(time, 6), eepa_deck::format_e(rate, 3));
+    if let Some(r) = run {
+        line.push_str(&format!("  run {:.0} %, {} left", 100.0 * r.done.clamp(0.0, 1.0), duration(r.left)));
+    }
+    line
+}
+
+/// A duration as people read one: "42 s", "3 min 05 s", "2 h 07 min".
+pub fn duration(seconds: f64) -> String {
+    let s = if seconds.is_finite() { seconds.max(0.0).round() as u64 } else { return "?".into() };
+    match s {
+        0..60 => format!("{s} s"),
+        60..3600 => format!("{} min {:02} s", s / 60, s % 60),
+        _ => format!("{} h {:02} min", s / 3600, (s % 3600) / 60),
+    }
 }
 
 impl Default for Progress {
@@ -31,11 +62,16 @@ impl Default for Progress {
             .and_then(|s| s.parse::<f64>().ok())
             .filter(|s| s.is_finite() && *s >= 0.0)
             .map_or(QUIET_START, Duration::from_secs_f64);
-        Progress { started: Instant::now(), quiet, steps: 0, particle_steps: 0.0, last: None, drawn: false }
+        Progress { started: Instant::now(), quiet, steps: 0, particle_steps: 0.0, last: None, run: None, drawn: false }
     }
 }
 
 impl Progress {
+    /// A run from step `first` to step `last` starts stepping.
+    pub fn begin_run(&mut self, first: u64, last: u64) {
+        self.run = Some((first, last, Instant::now()));
+    }
+
     /// After each step: count it, and redraw the line when it is due.
     pub fn step(&mut self, step: u64, time: f64, particles: usize) {
         self.steps += 1;
@@ -55,13 +91,12 @@ impl Progress {
         }
         let rate = (self.particle_steps - ps_then) / since.as_secs_f64().max(1e-9);
         self.last = Some((now, self.particle_steps));
+        let run = self.run.filter(|&(first, last, _)| last > first && step > first).map(|(first, last, began)| {
+            let (done, total) = ((step - first) as f64, (last - first) as f64);
+            RunShare { done: done / total, left: now.duration_since(began).as_secs_f64() / done * (total - done) }
+        });
         let mut err = std::io::stderr().lock();
-        let _ = write!(
-            err,
-            "\r\x1b[2Kstep {step}  t = {} s  {particles} particles  {} particle-steps/s",
-            eepa_deck::format_g(time, 6),
-            eepa_deck::format_e(rate, 3)
-        );
+        let _ = write!(err, "\r\x1b[2K{}", render(step, time, particles, rate, run));
         let _ = err.flush();
         self.drawn = true;
     }
@@ -74,5 +109,28 @@ impl Progress {
             let _ = err.flush();
             self.drawn = false;
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_line_shows_the_run_share_and_the_time_left() {
+        let line = render(1500, 1.5e-3, 2500, 1.2e7, Some(RunShare { done: 0.375, left: 125.4 }));
+        assert_eq!(line, "step 1500  t = 0.0015 s  2500 particles  1.200e+07 particle-steps/s  run 38 %, 2 min 05 s left");
+        assert!(!render(7, 0.0, 1, 1.0, None).contains("run"));
+    }
+
+    #[test]
+    fn durations_read_as_people_read_them() {
+        assert_eq!(duration(0.4), "0 s");
+        assert_eq!(duration(59.4), "59 s");
+        assert_eq!(duration(60.0), "1 min 00 s");
+        assert_eq!(duration(3599.0), "59 min 59 s");
+        assert_eq!(duration(7620.0), "2 h 07 min");
+        assert_eq!(duration(f64::NAN), "?");
+        assert_eq!(duration(-3.0), "0 s");
     }
 }

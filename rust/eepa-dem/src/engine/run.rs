@@ -172,6 +172,9 @@ fn run_loop(engine: &mut Engine, opts: RunOptions, vars: Option<VariableReader>)
     write_dumps(engine, true)?;
 
     let started = Instant::now();
+    if let Some(p) = engine.out.progress.as_mut() {
+        p.begin_run(start_step, last);
+    }
     let result = (|| -> Result<(), String> {
         while engine.step < last {
             one_step(engine, vars)?;
