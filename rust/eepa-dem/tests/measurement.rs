@@ -364,3 +364,16 @@ fn atom_sort_orders_particles_by_bin_at_set_up() {
     assert_eq!(order("atom_modify sort 0 0\n"), ["1", "2", "3"]);
     assert_eq!(order("atom_modify sort 1000 0.05\n"), ["1", "2", "3"], "one bin: no sort");
 }
+
+#[test]
+fn thermo_reads_the_box_volume_lengths_and_bounds() {
+    let dir = tempfile::tempdir().unwrap();
+    let screen = run_dem(dir.path(), &format!("{}thermo_style custom step vol lx lz xlo zhi\nthermo_modify norm yes\nrun 0\n", three()));
+    let header = screen.lines().find(|l| l.trim_start().starts_with("Step")).expect("a thermo header");
+    assert_eq!(header.split_whitespace().collect::<Vec<_>>(), ["Step", "Volume", "Lx", "Lz", "Xlo", "Zhi"]);
+    let row = read_thermo(&dir.path().join("log.dem")).pop().expect("a thermo row");
+    // The deck's box is [-0.01, 0.01]³ with fixed boundaries; the volume is not normalised.
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs().max(1e-300);
+    assert!(close(row[1], 8e-6) && close(row[2], 0.02) && close(row[3], 0.02), "{row:?}");
+    assert!(close(row[4], -0.01) && close(row[5], 0.01), "{row:?}");
+}

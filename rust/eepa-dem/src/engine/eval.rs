@@ -18,6 +18,23 @@ impl Engine {
             "time" => ThermoValue::Float(self.time()),
             "dt" => ThermoValue::Float(self.settings.dt),
             "cpu" => ThermoValue::Float(self.state.run_started.map_or(0.0, |t| t.elapsed().as_secs_f64())),
+            // The box as it is now (shrink-wrapped bounds follow the particles at each build).
+            "vol" | "lx" | "ly" | "lz" | "xlo" | "xhi" | "ylo" | "yhi" | "zlo" | "zhi" => {
+                let d = self.scene.domain().map_err(|e| format!("thermo keyword '{keyword}': {e}"))?;
+                let length = |k: usize| d.hi[k] - d.lo[k];
+                ThermoValue::Float(match keyword {
+                    "vol" => length(0) * length(1) * length(2),
+                    "lx" => length(0),
+                    "ly" => length(1),
+                    "lz" => length(2),
+                    "xlo" => d.lo[0],
+                    "xhi" => d.hi[0],
+                    "ylo" => d.lo[1],
+                    "yhi" => d.hi[1],
+                    "zlo" => d.lo[2],
+                    _ => d.hi[2],
+                })
+            }
             k if k.starts_with("c_") => ThermoValue::Float(self.reference_value(k, 'c')?),
             k if k.starts_with("f_") => ThermoValue::Float(self.reference_value(k, 'f')?),
             k if k.starts_with("v_") => match vars {

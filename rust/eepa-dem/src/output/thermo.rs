@@ -145,6 +145,11 @@ fn column_name(k: &str) -> String {
         "time" => "Time".into(),
         "dt" => "Dt".into(),
         "cpu" => "CPU".into(),
+        "vol" => "Volume".into(),
+        "lx" | "ly" | "lz" | "xlo" | "xhi" | "ylo" | "yhi" | "zlo" | "zhi" => {
+            let mut c = k.chars();
+            c.next().map(|f| f.to_ascii_uppercase().to_string() + c.as_str()).unwrap_or_default()
+        }
         other => other.strip_prefix("c_").or_else(|| other.strip_prefix("f_")).or_else(|| other.strip_prefix("v_")).unwrap_or(other).to_string(),
     }
 }
