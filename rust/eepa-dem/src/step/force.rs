@@ -509,6 +509,14 @@ struct BlockWork<'a> {
     torque: &'a mut [Vec3],
 }
 
+/// Whether an evaluation of `kernel` runs batched: the kernel has a batched form, the shear
+/// histories advance, nothing records each contact, and the history holds at least the
+/// batch's four doubles.
+#[inline(always)]
+fn runs_batched<K: ContactKernel, T: Tally<K>>(kernel: &K, update: bool, stride: usize) -> bool {
+    update && kernel.batched() && !T::RECORDS && stride >= 4
+}
+
 /// The contacts of one block, summed in ascending pair order into its accumulators, with
 /// batches of `X::N` contacts where the kernel has a batched form.
 #[inline(always)]
@@ -518,7 +526,7 @@ fn block_forces<X: batch::Lanes, K: ContactKernel, T: Tally<K>>(kernel: &K, p: &
     let hits = touching_pairs(p, pairs, active, hits);
     let mut scalar_from = 0;
     // The batched form has no per-contact kinematics to show a tally: it runs untallied only.
-    if update && kernel.batched() && !T::RECORDS && stride >= 4 {
+    if runs_batched::<K, T>(kernel, update, stride) {
         let rolling = kernel.batch_rolling();
         let batches = hits.chunks_exact(X::N);
         scalar_from = hits.len() - batches.remainder().len();
@@ -639,16 +647,9 @@ unsafe fn add_pair_unchecked(force: &mut [Vec3], torque: &mut [Vec3], i: usize, 
 /// A contact's force and torques added to particles i and j.
 #[inline(always)]
 fn add_pair(force: &mut [Vec3], torque: &mut [Vec3], i: usize, j: usize, o: &PairOutput) {
-    let (fi, ti) = (&mut force[i], &mut torque[i]);
-    for d in 0..3 {
-        fi[d] += o.force[d];
-        ti[d] += o.torque_i[d];
-    }
-    let (fj, tj) = (&mut force[j], &mut torque[j]);
-    for d in 0..3 {
-        fj[d] += -o.force[d];
-        tj[d] += o.torque_j[d];
-    }
+    assert!(i < force.len() && j < force.len() && i < torque.len() && j < torque.len());
+    // SAFETY: the indices were just checked.
+    unsafe { add_pair_unchecked(force, torque, i, j, o) }
 }
 
 /// The pair style's forces, added to `f` and `torque` (which hold zeros: pair forces come
@@ -694,7 +695,7 @@ pub fn pair_forces<K: ContactKernel, T: Tally<K>>(kernel: &K, p: ParticleView, c
             work.push(BlockWork { pairs: bp, constants: bc, history: bh, touched: bt, active: ba, hits: &mut block.hits, force, torque });
         }
     }
-    let wide = update && kernel.batched() && !T::RECORDS && batch::wide_lanes();
+    let wide = runs_batched::<K, T>(kernel, update, stride) && batch::wide_lanes();
     if !T::RECORDS && work.len() > 1 && rayon::current_num_threads() > 1 {
         work.into_par_iter().for_each(|w| block_forces_widest(wide, kernel, &p, n, stride, w, dt, update, &mut ()));
     } else {

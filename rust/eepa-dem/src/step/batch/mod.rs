@@ -251,10 +251,11 @@ pub struct Params<X: Lanes, N: LaneLaw> {
 }
 
 impl<X: Lanes, N: LaneLaw> Params<X, N> {
-    /// Lane k: law, μ and μr of `pick(k)`.
+    /// Lane k: law, μ and μr of `pick(k)` (asked once per lane).
     #[inline(always)]
     pub fn new(pick: impl Fn(usize) -> (N, f64, f64)) -> Self {
-        Params { law: N::params(|k| pick(k).0), friction: X::gather(|k| pick(k).1), rolling_friction: X::gather(|k| pick(k).2) }
+        let lanes: [(N, f64, f64); 4] = std::array::from_fn(|k| pick(k.min(X::N - 1)));
+        Params { law: N::params(|k| lanes[k].0), friction: X::gather(|k| lanes[k].1), rolling_friction: X::gather(|k| lanes[k].2) }
     }
 }
 
