@@ -29,7 +29,7 @@ extern "C" {
 
 /* Bumped on every incompatible change of a struct or function below. Callers compare it
  * with eepa_abi_version() at start-up and refuse to run on a mismatch. */
-#define EEPA_ABI_VERSION 2u
+#define EEPA_ABI_VERSION 3u
 
 /* Most history doubles any configuration needs (see eepa_history_size). */
 #define EEPA_MAX_HISTORY 7u
@@ -69,7 +69,9 @@ typedef enum eepa_rolling_model {
     EEPA_ROLLING_OFF = 0,
     EEPA_ROLLING_CDT = 1,   /* LIGGGHTS `cdt`: mu_r * kn*delta * R*, relative spin, no torsion */
     EEPA_ROLLING_EDEM = 2,  /* the paper's (EDEM's default): mu_r |Fn| R_i along each own spin */
-    EEPA_ROLLING_EPSD2 = 3  /* LIGGGHTS `epsd2`: elastic-plastic spring, kr = kt R*^2 */
+    EEPA_ROLLING_EPSD2 = 3, /* LIGGGHTS `epsd2`: elastic-plastic spring, kr = kt R*^2 */
+    EEPA_ROLLING_EDEM_IMPLICIT = 4 /* `edem/implicit`: no torque; each body's bound share
+                                    * mu_r |Fn| R_i, applied by eepa_implicit_spin_kick */
 } eepa_rolling_model;
 
 /* Which normal force bounds the tangential force. */
@@ -177,6 +179,8 @@ typedef struct eepa_contact_output {
     double normal_force;      /* signed Fn, N */
     int32_t branch;           /* eepa_branch */
     int32_t sliding;          /* 1 if the Coulomb limit was active */
+    double rolling_bound_i;   /* implicit rolling models: body i's share of its rolling bound, N m */
+    double rolling_bound_j;   /* the same for body j (0 otherwise, and at a wall) */
 } eepa_contact_output;
 
 /* Rolling friction alone (for hosts whose own code computes normal and tangential parts). */
@@ -195,6 +199,9 @@ typedef struct eepa_rolling_input {
 typedef struct eepa_rolling_output {
     double torque_i[3];
     double torque_j[3];
+    double bound_i;           /* implicit rolling models: body i's share of its rolling bound
+                               * C_i = sum over contacts of mu_r |Fn| R_i, N m (else 0) */
+    double bound_j;           /* the same for body j (0 at a wall) */
 } eepa_rolling_output;
 
 typedef struct eepa_timestep_estimate {
@@ -248,6 +255,15 @@ int32_t eepa_contact(const eepa_prepared *prepared, const eepa_contact_input *in
  * epsd2 resist omega_i (pass LIGGGHTS' contact spin there for LIGGGHTS' wall form). */
 int32_t eepa_rolling_torque(const eepa_prepared *prepared, const eepa_rolling_input *input,
                             double *history, eepa_rolling_output *out);
+
+/* One half-step spin update of fix nve/sphere with an implicit rolling bound: omega (in/out,
+ * rad/s) becomes omega* = omega + dtirotate * torque (nve/sphere's update; `torque` is the
+ * torque of everything else, N m; dtirotate = dt/2 / (0.4 m R^2)), then stops exactly if
+ * |omega*| <= dtirotate * bound, else is shortened by dtirotate * bound along itself.
+ * `bound` is the sphere's summed bound (eepa_rolling_output.bound_i), N m, >= 0 (0: plain
+ * nve/sphere). Zero components come out as +0.0. Non-finite input, dtirotate <= 0 or a
+ * negative bound: EEPA_ERR_INVALID_INPUT and omega is left alone. */
+int32_t eepa_implicit_spin_kick(double *omega, const double *torque, double dtirotate, double bound);
 
 /* Stable time-step estimates for two bodies of masses m_i, m_j in contact at `overlap`
  * (the stiffest branch's tangent stiffness is evaluated there when n != 1). */

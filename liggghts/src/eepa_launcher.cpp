@@ -20,7 +20,8 @@
 extern "C" int eepa_liggghts_launch(int argc, char **argv, const char *plugin_path)
 {
     // Load the plugin first, so that a missing or broken one is reported plainly.
-    if (!dlopen(plugin_path, RTLD_NOW | RTLD_LOCAL)) {
+    void *plugin = dlopen(plugin_path, RTLD_NOW | RTLD_LOCAL);
+    if (!plugin) {
         fprintf(stderr, "liggghts-eepa: cannot load the eepa LIGGGHTS plugin %s: %s\n"
                         "  (build it with: cargo build --release -p eepa-liggghts)\n",
                 plugin_path, dlerror());
@@ -40,6 +41,11 @@ extern "C" int eepa_liggghts_launch(int argc, char **argv, const char *plugin_pa
 
     MPI_Init(&argc, &argv);
     LAMMPS_NS::LAMMPS *lammps = new LAMMPS_NS::LAMMPS(argc, argv, MPI_COMM_WORLD);
+    // What the plugin adds to a LAMMPS instance before the deck (the fix style of the implicit
+    // rolling friction, eepa_rolling_pass.h).
+    typedef void (*Attach)(void *);
+    Attach attach = reinterpret_cast<Attach>(dlsym(plugin, "eepa_liggghts_attach"));
+    if (attach) attach(lammps);
     lammps->input->file();
     delete lammps;
     MPI_Finalize();

@@ -84,9 +84,9 @@ void refuse(LAMMPS_NS::LAMMPS *lmp, const char *command, int64_t hash)
     std::ostringstream message;
     message << "eepa plugin: " << command << " with `" << describe(hash)
             << "` is not a registered combination. The plugin registers model eepa with tangential "
-               "off/no_history/history, cohesion off, rolling_friction off/cdt/epsd2/edem, surface "
-               "default; and rolling_friction edem with models hooke, hooke/stiffness, hertz, "
-               "edinburgh/stiffness (tangential off/no_history/history, cohesion off, surface default)";
+               "off/no_history/history, cohesion off, rolling_friction off/cdt/epsd2/edem/edem/implicit, "
+               "surface default; and rolling_friction edem and edem/implicit with models hooke, hooke/stiffness, "
+               "hertz, edinburgh/stiffness (tangential off/no_history/history, cohesion off, surface default)";
     lmp->error->all(FLERR, message.str().c_str());
 }
 
@@ -112,7 +112,7 @@ void register_refusals(const EepaShim::Registered &registered)
                     for (size_t s = 0; s < COUNT(SURFACE_NAMES); s++) {
                         const int normal = NORMAL_NAMES[n].id;
                         const int rolling = ROLLING_NAMES[r].id;
-                        if (normal != EEPA && rolling != ROLLING_EDEM) continue;
+                        if (normal != EEPA && rolling != ROLLING_EDEM && rolling != ROLLING_EDEM_IMPLICIT) continue;
                         const int64_t hash = Utils::generate_gran_hashcode(
                             normal, TANGENTIAL_NAMES[t].id, COHESION_NAMES[c].id, rolling, SURFACE_NAMES[s].id);
                         if (registered.count(hash)) continue;
@@ -126,9 +126,11 @@ struct RegisterPlugin {
     {
         ContactModels::Factory::instance().addNormalModel("eepa", EEPA);
         ContactModels::Factory::instance().addRollingModel("edem", ROLLING_EDEM);
+        ContactModels::Factory::instance().addRollingModel("edem/implicit", ROLLING_EDEM_IMPLICIT);
         EepaShim::Registered registered;
         EepaShim::register_eepa_styles(registered);
         EepaShim::register_edem_styles(registered);
+        EepaShim::register_edem_implicit_styles(registered);
         EepaShim::register_inline_baseline(registered);
         register_refusals(registered);
     }

@@ -73,6 +73,11 @@ void register_eepa_styles(Registered &registered);
  * with tangential off/no_history/history (eepa_register_edem.cpp). */
 void register_edem_styles(Registered &registered);
 
+/* `rolling_friction edem/implicit` with eepa, hooke, hooke/stiffness, hertz and
+ * edinburgh/stiffness, each with tangential off/no_history/history
+ * (eepa_register_edem_implicit.cpp). */
+void register_edem_implicit_styles(Registered &registered);
+
 /* LIGGGHTS' edinburgh/stiffness with tangential history (rolling off/cdt) compiled here,
  * only when EEPA_LIGGGHTS_INLINE_BASELINE=1: the baseline of the speed comparison
  * (eepa_register_baseline.cpp). */

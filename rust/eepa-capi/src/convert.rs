@@ -31,6 +31,7 @@ pub fn params_to_c(p: &PairParams) -> eepa_params {
             RollingModel::Cdt => eepa_rolling_model_EEPA_ROLLING_CDT,
             RollingModel::Edem => eepa_rolling_model_EEPA_ROLLING_EDEM,
             RollingModel::Epsd2 => eepa_rolling_model_EEPA_ROLLING_EPSD2,
+            RollingModel::EdemImplicit => eepa_rolling_model_EEPA_ROLLING_EDEM_IMPLICIT,
         } as i32,
         friction_limit: match p.friction_limit {
             FrictionLimit::Coulomb => eepa_friction_limit_EEPA_FRICTION_COULOMB,
@@ -80,7 +81,8 @@ fn params_from_c(c: &eepa_params) -> Result<PairParams, Error> {
         eepa_rolling_model_EEPA_ROLLING_CDT => RollingModel::Cdt,
         eepa_rolling_model_EEPA_ROLLING_EDEM => RollingModel::Edem,
         eepa_rolling_model_EEPA_ROLLING_EPSD2 => RollingModel::Epsd2,
-        _ => return Err(bad_enum(Param::RollingModel, c.rolling_model, "0 (off), 1 (cdt), 2 (edem), 3 (epsd2)")),
+        eepa_rolling_model_EEPA_ROLLING_EDEM_IMPLICIT => RollingModel::EdemImplicit,
+        _ => return Err(bad_enum(Param::RollingModel, c.rolling_model, "0 (off), 1 (cdt), 2 (edem), 3 (epsd2), 4 (edem/implicit)")),
     };
     let friction_limit = match c.friction_limit as u32 {
         eepa_friction_limit_EEPA_FRICTION_COULOMB => FrictionLimit::Coulomb,

@@ -46,19 +46,19 @@ const VERSION: &CStr = match CStr::from_bytes_with_nul(concat!("eepa ", env!("CA
 const _: () = assert!(EEPA_MAX_OVERLAP_FRACTION == timestep::MAX_OVERLAP_FRACTION);
 const _: () = assert!(EEPA_MAX_STEP_FRACTION == timestep::MAX_STEP_FRACTION);
 
-// What ABI 2 promises about its structs: a change of the header's structs that keeps
+// What ABI 3 promises about its structs: a change of the header's structs that keeps
 // EEPA_ABI_VERSION fails to compile here (bump it, then update these sizes).
 const _: () = {
     use std::mem::size_of;
-    assert!(EEPA_ABI_VERSION == 2);
+    assert!(EEPA_ABI_VERSION == 3);
     assert!(size_of::<eepa_params>() == 96);
     assert!(size_of::<eepa_prepared>() == 8 + 8 * EEPA_PREPARED_LAW_DOUBLES as usize);
     assert!(size_of::<eepa_normal_input>() == 24);
     assert!(size_of::<eepa_normal_output>() == 72);
     assert!(size_of::<eepa_contact_input>() == 168);
-    assert!(size_of::<eepa_contact_output>() == 96);
+    assert!(size_of::<eepa_contact_output>() == 112);
     assert!(size_of::<eepa_rolling_input>() == 136);
-    assert!(size_of::<eepa_rolling_output>() == 48);
+    assert!(size_of::<eepa_rolling_output>() == 64);
     assert!(size_of::<eepa_timestep_estimate>() == 16);
 };
 
@@ -261,6 +261,8 @@ pub unsafe extern "C" fn eepa_contact(
             normal_force: f.normal.force,
             branch: branch_code(f.normal.branch),
             sliding: f.sliding as i32,
+            rolling_bound_i: f.rolling_bound_i,
+            rolling_bound_j: f.rolling_bound_j,
         };
         if !(vec_finite(result.force_i) && vec_finite(result.torque_i) && vec_finite(result.torque_j))
             || scratch.iter().any(|h| !h.is_finite())
@@ -315,7 +317,29 @@ pub unsafe extern "C" fn eepa_rolling_torque(
         } else {
             p.rolling.torque(&rolling_input, p.rolling_friction, &mut [], update)
         };
-        *out = eepa_rolling_output { torque_i: torque.torque_i, torque_j: torque.torque_j };
+        *out = eepa_rolling_output { torque_i: torque.torque_i, torque_j: torque.torque_j, bound_i: torque.bound_i, bound_j: torque.bound_j };
+        Ok(())
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn eepa_implicit_spin_kick(omega: *mut f64, torque: *const f64, dtirotate: f64, bound: f64) -> i32 {
+    call(|| {
+        // SAFETY (both): the header asks for three doubles at each pointer; null is checked.
+        let spin = unsafe { guard::out_ptr(omega.cast::<[f64; 3]>(), "omega") }?;
+        let torque = unsafe { guard::in_ptr(torque.cast::<[f64; 3]>(), "torque") }?;
+        let (w, t) = (*spin, *torque);
+        if !(vec_finite(w) && vec_finite(t)) {
+            return Err(Error::InvalidInput(format!("non-finite spin {w:?} or torque {t:?}")));
+        }
+        if !(dtirotate > 0.0 && dtirotate.is_finite()) {
+            return Err(Error::InvalidInput(format!("dtirotate {dtirotate:e} is not a positive number")));
+        }
+        if !(bound >= 0.0 && bound.is_finite()) {
+            return Err(Error::InvalidInput(format!("rolling bound {bound:e} N m is not a finite number >= 0")));
+        }
+        let (kicked, _) = rolling::implicit_spin_kick(w, t, dtirotate, bound);
+        *spin = kicked;
         Ok(())
     })
 }
@@ -391,6 +415,10 @@ fn signatures_match_the_header() {
     same(
         ffi::eepa_rolling_torque as unsafe extern "C" fn(_, _, _, _) -> _,
         eepa_rolling_torque as unsafe extern "C" fn(_, _, _, _) -> _,
+    );
+    same(
+        ffi::eepa_implicit_spin_kick as unsafe extern "C" fn(_, _, _, _) -> _,
+        eepa_implicit_spin_kick as unsafe extern "C" fn(_, _, _, _) -> _,
     );
     same(
         ffi::eepa_stable_timestep as unsafe extern "C" fn(_, _, _, _, _) -> _,

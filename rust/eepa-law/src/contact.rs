@@ -117,6 +117,10 @@ pub struct ContactForces {
     pub normal: NormalContact,
     /// Whether the friction limit was active.
     pub sliding: bool,
+    /// Each body's share of its rolling bound, N m (implicit rolling models only; else 0):
+    /// the host sums them per sphere for [`crate::rolling::implicit_spin_kick`].
+    pub rolling_bound_i: f64,
+    pub rolling_bound_j: f64,
 }
 
 impl ContactForces {
@@ -128,6 +132,8 @@ impl ContactForces {
         torque_j: [f64::NAN; 3],
         normal: NormalContact::NAN,
         sliding: false,
+        rolling_bound_i: f64::NAN,
+        rolling_bound_j: f64::NAN,
     };
 }
 
@@ -149,7 +155,15 @@ fn assemble(kin: &Kinematics, normal: &NormalContact, tangential: Tangential, ro
         -kin.lever_j * tor[1] + rolling.torque_j[1],
         -kin.lever_j * tor[2] + rolling.torque_j[2],
     ];
-    ContactForces { force_i, torque_i, torque_j, normal: *normal, sliding: tangential.sliding }
+    ContactForces {
+        force_i,
+        torque_i,
+        torque_j,
+        normal: *normal,
+        sliding: tangential.sliding,
+        rolling_bound_i: rolling.bound_i,
+        rolling_bound_j: rolling.bound_j,
+    }
 }
 
 /// The tangential and rolling models on top of a normal model, as configured for one type
@@ -317,7 +331,7 @@ macro_rules! kinds {
     )*};
 }
 kinds!(TangentialKind, TangentialModel, TangentialOff => Off, TangentialHistory => History, TangentialNoHistory => NoHistory);
-kinds!(RollingKind, RollingModel, RollingOff => Off, RollingCdt => Cdt, RollingEdem => Edem, RollingEpsd2 => Epsd2);
+kinds!(RollingKind, RollingModel, RollingOff => Off, RollingCdt => Cdt, RollingEdem => Edem, RollingEpsd2 => Epsd2, RollingEdemImplicit => EdemImplicit);
 
 #[cfg(test)]
 mod tests {

@@ -47,6 +47,19 @@ pub enum RollingModel {
     Edem,
     /// LIGGGHTS `rolling_friction epsd2`: elastic–plastic spring kr = kt·R*², limit μr·|Fn|·R*.
     Epsd2,
+    /// `rolling_friction edem/implicit`: EDEM's torque treated as a set-valued law per sphere.
+    /// A contact adds μr·|Fn|·R_i to each body's bound C (no torque); the spin update then
+    /// stops the spin exactly if the step's other torques leave |ω*| ≤ dt/2·C/I, else takes
+    /// dt/2·C/I off |ω*| ([`crate::rolling::implicit_spin_kick`]).
+    EdemImplicit,
+}
+
+impl RollingModel {
+    /// Whether the model works through each sphere's rolling bound (the spin update) instead
+    /// of a torque per contact.
+    pub const fn is_implicit(self) -> bool {
+        matches!(self, RollingModel::EdemImplicit)
+    }
 }
 
 /// Which normal force bounds the tangential force.

@@ -1,5 +1,7 @@
 //! Rolling friction: LIGGGHTS' `cdt` and `epsd2`, and the constant directional torque of
-//! EDEM that the paper used. Each returns the torques on body i and body j, N m.
+//! EDEM that the paper used, explicit (`edem`) or implicit (`edem/implicit`). Each returns the
+//! torques on body i and body j, N m; the implicit form returns each body's share of its
+//! rolling bound instead, which [`implicit_spin_kick`] applies in the spin update.
 //! [`RollingModel::torque`] is the one dispatch from a model to its kernel, for pairs and
 //! walls alike; each model also declares its history and stored energy.
 
@@ -48,7 +50,7 @@ impl RollingModel {
     pub const fn history(self) -> &'static [HistoryValue] {
         match self {
             RollingModel::Epsd2 => &SPRING,
-            RollingModel::Off | RollingModel::Cdt | RollingModel::Edem => &[],
+            RollingModel::Off | RollingModel::Cdt | RollingModel::Edem | RollingModel::EdemImplicit => &[],
         }
     }
 
@@ -80,6 +82,7 @@ impl RollingModel {
                 None => cdt_wall(i.en, i.spin, i.normal_stiffness, i.overlap, i.effective_radius, rolling_friction),
             },
             RollingModel::Edem => edem(i.normal_force, rolling_friction, i.radius_i, i.omega_i, i.body_j),
+            RollingModel::EdemImplicit => edem_bound(i.normal_force, rolling_friction, i.radius_i, i.body_j),
             RollingModel::Epsd2 => {
                 let spring: &mut Vec3 = (&mut spring[..3]).try_into().expect("history holds the spring");
                 epsd2(
@@ -98,18 +101,21 @@ impl RollingModel {
     }
 }
 
-/// Torques on the two bodies.
+/// Torques on the two bodies, and (implicit models only) each body's share of its rolling
+/// bound C, N m: the largest torque the contact can exert against that body's spin.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct RollingTorque {
     pub torque_i: Vec3,
     pub torque_j: Vec3,
+    pub bound_i: f64,
+    pub bound_j: f64,
 }
 
 impl RollingTorque {
     /// LIGGGHTS applies a rolling torque `r` as −r on i and +r on j.
     #[inline(always)]
     fn opposed(r: Vec3) -> Self {
-        RollingTorque { torque_i: [-r[0], -r[1], -r[2]], torque_j: r }
+        RollingTorque { torque_i: [-r[0], -r[1], -r[2]], torque_j: r, ..Default::default() }
     }
 }
 
@@ -189,7 +195,45 @@ pub fn edem(
             Some((radius_j, omega_j)) => own(radius_j, omega_j),
             None => [0.0; 3],
         },
+        ..Default::default()
     }
+}
+
+/// `edem/implicit` at one contact: no torque, and each body's bound share μr |Fn| R_k, the
+/// magnitude [`edem`] would apply against that body's spin. `radius_j` is ignored at a wall
+/// (`None`).
+#[inline(always)]
+pub fn edem_bound(normal_force: f64, rolling_friction: f64, radius_i: f64, body_j: Option<(f64, Vec3)>) -> RollingTorque {
+    let resistance = rolling_friction * normal_force.abs();
+    RollingTorque {
+        bound_i: resistance * radius_i,
+        bound_j: body_j.map_or(0.0, |(radius_j, _)| resistance * radius_j),
+        ..Default::default()
+    }
+}
+
+/// One half-step spin update of velocity Verlet (LIGGGHTS' `fix nve/sphere`) with an
+/// implicit rolling bound: `torque` is the torque of everything else, `dtirotate` the
+/// half-step factor dt/2 / (0.4 m R²) in nve/sphere's arithmetic, `bound` the sphere's
+/// rolling bound C = Σ_c μr |Fn,c| R (N m). Returns (ω, ω*): ω* = ω + dtirotate·τ, the spin
+/// the other torques leave (nve/sphere's update, bit for bit), and the new spin: zero if
+/// |ω*| ≤ dtirotate·C (the rolling torque can hold the sphere), else ω* shortened by
+/// dtirotate·C along itself. This is the exact minimiser of the half step's implicit
+/// (backward Euler) problem I(ω − ω*)/(dt/2) ∈ −C ∂|ω|, so it cannot reverse a spin: it is the
+/// constant-torque law's limit dt → 0 without the explicit form's chatter.
+///
+/// A bound of 0 leaves ω*. Zeros come out as +0.0 (ω + 0.0), so that a host that applies the
+/// update first and then runs nve/sphere with a zeroed torque (LIGGGHTS) rounds alike.
+#[inline(always)]
+pub fn implicit_spin_kick(omega: Vec3, torque: Vec3, dtirotate: f64, bound: f64) -> (Vec3, Vec3) {
+    let free = [omega[0] + dtirotate * torque[0], omega[1] + dtirotate * torque[1], omega[2] + dtirotate * torque[2]];
+    let mut kicked = free;
+    if bound > 0.0 {
+        let spin = norm(free);
+        let stop = dtirotate * bound;
+        kicked = if spin > stop { scale(free, (spin - stop) / spin) } else { [0.0; 3] };
+    }
+    ([kicked[0] + 0.0, kicked[1] + 0.0, kicked[2] + 0.0], free)
 }
 
 /// `rolling_friction epsd2` (rolling_model_epsd2.h, torsion torque off): a rotational spring
@@ -278,6 +322,42 @@ mod tests {
         for k in 0..3 {
             assert!((wall.torque_i[k] - pair.torque_i[k]).abs() <= 1e-15 * wall.torque_i[0].abs());
         }
+    }
+
+    #[test]
+    fn the_implicit_kick_stops_a_spin_it_can_hold_and_never_reverses_one() {
+        let d = 0.5e-6 / (0.4 * 5e-4 * 5e-4 * 2.3e-6);
+        // Held: |ω*| below d C, the spin stops exactly.
+        let (w, free) = implicit_spin_kick([3.0, -4.0, 0.0], [0.0; 3], d, 5.0 / d);
+        assert_eq!(w, [0.0; 3]);
+        assert!(w.iter().all(|x| x.is_sign_positive()));
+        assert_eq!(free, [3.0, -4.0, 0.0]);
+        // Not held: |ω| falls by d C along ω*.
+        let (w, _) = implicit_spin_kick([3.0, -4.0, 0.0], [0.0; 3], d, 1.0 / d);
+        assert!((norm(w) - 4.0).abs() < 1e-12 && (w[0] / w[1] + 0.75).abs() < 1e-12);
+        // Under a driving torque the bound acts on ω*, not on ω.
+        let tau = [0.0, 0.0, 2.0 / d];
+        let (w, free) = implicit_spin_kick([0.0; 3], tau, d, 0.5 / d);
+        assert_eq!(free, [0.0, 0.0, 2.0]);
+        assert!((w[2] - 1.5).abs() < 1e-12);
+        // No bound: nve/sphere's update, bit for bit.
+        let (omega, torque) = ([1.25e2, -3.5, 7.0e-3], [1e-9, 2.5e-10, -3e-11]);
+        let (w, _) = implicit_spin_kick(omega, torque, d, 0.0);
+        for k in 0..3 {
+            assert_eq!(w[k].to_bits(), (omega[k] + d * torque[k]).to_bits());
+        }
+    }
+
+    #[test]
+    fn the_implicit_bound_is_the_explicit_torque_magnitude() {
+        let omega = [0.0, 3.0, -1.0];
+        let e = edem(-2e-3, 0.85, 5e-4, omega, Some((4e-4, [1.0, 0.0, 0.0])));
+        let b = edem_bound(-2e-3, 0.85, 5e-4, Some((4e-4, [1.0, 0.0, 0.0])));
+        assert_eq!(b.torque_i, [0.0; 3]);
+        assert!((b.bound_i - norm(e.torque_i)).abs() < 1e-18);
+        assert!((b.bound_j - norm(e.torque_j)).abs() < 1e-18);
+        assert_eq!(edem_bound(1e-3, 0.85, 5e-4, None).bound_j, 0.0);
+        assert!(RollingModel::EdemImplicit.is_implicit() && !RollingModel::Edem.is_implicit());
     }
 
     #[test]

@@ -9,3 +9,20 @@
 
 // Links the law's C ABI, which the shim calls.
 extern crate eepa_capi;
+
+extern "C" {
+    /// The shim's attach hook (liggghts/src/eepa_rolling_pass.cpp), hidden in the C++ objects.
+    fn eepa_shim_attach(lmp: *mut std::ffi::c_void);
+}
+
+/// Called by `liggghts-eepa` with the LAMMPS instance before it reads the deck: adds the
+/// plugin's fix style (`eepa/rolling/implicit`). Exported from the plugin (the C++ symbols
+/// are all hidden).
+///
+/// # Safety
+/// `lmp` is a live `LAMMPS_NS::LAMMPS *`.
+#[no_mangle]
+pub unsafe extern "C" fn eepa_liggghts_attach(lmp: *mut std::ffi::c_void) {
+    // SAFETY: the caller's contract; the shim only registers a style in its fix map.
+    unsafe { eepa_shim_attach(lmp) }
+}

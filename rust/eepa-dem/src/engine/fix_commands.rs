@@ -12,7 +12,7 @@ use crate::step::fixes::insert::{Insert, ParticleDistribution, ParticleTemplate}
 use crate::step::fixes::mesh::{MeshSurface, MoveMesh};
 use crate::step::fixes::print::FixPrint;
 use crate::step::fixes::wall_gran::{WallGran, WallTarget};
-use crate::step::fixes::{Gravity, NveSphere, PropertyGlobal};
+use crate::step::fixes::{Gravity, NveSphere, PropertyGlobal, RollingPass};
 
 impl Engine {
     pub(super) fn fix(&mut self, args: &[String], vars: Option<VariableReader>) -> Result<(), String> {
@@ -39,6 +39,12 @@ impl Engine {
                 Box::new(NveSphere { id: id.into(), groupbit, cache: Default::default() })
             }
             "gravity" => Box::new(Gravity::parse(id, groupbit, rest)?),
+            "eepa/rolling/implicit" => {
+                if group != "all" || !rest.is_empty() {
+                    return Err("fix eepa/rolling/implicit takes no arguments and group 'all' (it acts on every sphere nve/sphere integrates): 'fix ID all eepa/rolling/implicit'".into());
+                }
+                Box::new(RollingPass { id: id.into() })
+            }
             "wall/gran" => Box::new(self.wall_gran(id, groupbit, rest)?),
             "mesh/surface" | "mesh/surface/stress" => self.mesh_surface(id, style, rest)?,
             "move/mesh" => Box::new(self.move_mesh(id, rest)?),

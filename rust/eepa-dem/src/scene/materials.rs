@@ -114,10 +114,11 @@ impl GranSpec {
                 Some("cdt") => RollingModel::Cdt,
                 Some("epsd2") => RollingModel::Epsd2,
                 Some("edem") => RollingModel::Edem,
+                Some("edem/implicit") => RollingModel::EdemImplicit,
                 Some("off") => RollingModel::Off,
                 Some(other) => {
                     return Err(format!(
-                        "rolling_friction model '{other}' is not supported (supported: cdt, epsd2, edem, off)"
+                        "rolling_friction model '{other}' is not supported (supported: cdt, epsd2, edem, edem/implicit, off)"
                     ))
                 }
                 None => return Err("'rolling_friction' needs a model name".into()),

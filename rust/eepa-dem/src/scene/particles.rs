@@ -31,6 +31,10 @@ pub struct Particles {
     pub density: Vec<f64>,
     /// Mass, kg (LIGGGHTS' rmass).
     pub mass: Vec<f64>,
+    /// Rolling bound C of the current step, N m: Σ μr |Fn| R over the sphere's contacts, summed
+    /// by the force loops when an implicit rolling model is on (else empty), read by the spin
+    /// updates of nve/sphere. Transient: every force evaluation rebuilds it.
+    pub rolling_bound: Vec<f64>,
 }
 
 impl Particles {
@@ -102,6 +106,8 @@ impl Particles {
         pick(&mut self.radius, kept);
         pick(&mut self.density, kept);
         pick(&mut self.mass, kept);
+        // Rebuilt by the next force evaluation, which follows every reordering.
+        self.rolling_bound.clear();
     }
 
     /// Largest radius, m (0 when empty).

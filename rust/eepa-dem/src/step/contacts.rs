@@ -59,6 +59,8 @@ pub struct Block {
     /// which sums straight into the particles' arrays).
     pub force: Vec<Vec3>,
     pub torque: Vec<Vec3>,
+    /// Rolling-bound sums by particle index (implicit rolling models only), as `force`.
+    pub bound: Vec<f64>,
     /// Scratch: the block's overlapping pairs in the current evaluation.
     pub hits: Vec<u32>,
 }
@@ -75,7 +77,7 @@ pub fn blocks(pairs: &[[u32; 2]], target: usize) -> Vec<Block> {
         let slice = &pairs[range.clone()];
         let first = slice.first().map_or(0, |p| p[0] as usize);
         let last = slice.iter().map(|p| p[1] as usize).max().map_or(first, |m| m + 1);
-        out.push(Block { pairs: range, touches: first..last, force: Vec::new(), torque: Vec::new(), hits: Vec::new() });
+        out.push(Block { pairs: range, touches: first..last, force: Vec::new(), torque: Vec::new(), bound: Vec::new(), hits: Vec::new() });
         start = end;
     }
     out

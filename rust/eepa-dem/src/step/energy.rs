@@ -28,6 +28,11 @@
 //! - Damping and rolling resistance (`cdt`, `edem`) are purely dissipative: their absorbed
 //!   work is their dissipation. The epsd2 spring stores |M|²/(2 kr); rolling dissipation is
 //!   the absorbed work minus that.
+//! - `edem/implicit` has no torque: its dissipation is what each implicit spin update takes
+//!   out, ½ I (|ω*|² − |ω|²) ≥ 0 (`integrate::SpinEnergy`). Because the final update moves ω
+//!   off ω* = ω + dt/2 τ/I, the trapezoid of τ·ω at full-step spins misses dt/2 (ω* − ω)·τ of
+//!   the other torques' work per step; that term is added to the tangential channel (and to
+//!   the total), so the balance stays closed to the same order.
 //! - Friction: the absorbed work of the tangential channel minus the change of the stored
 //!   shear-spring energy ½ kt |s|² (the Coulomb slip, the tangential damping, the energy the
 //!   spring loses when LIGGGHTS projects it onto the rotated tangent plane or when kt changes
@@ -58,6 +63,7 @@ use eepa_law::{ContactForces, Kinematics, NormalModel, RollingModel, TangentialM
 
 use crate::scene::materials::ResolvedGran;
 use crate::scene::particles::{Particles, INERTIA};
+use crate::step::integrate::SpinEnergy;
 use crate::step::force::{ContactKernel, Kernel, Models, SubKinds, Tally};
 
 /// Which side of a contact is not particle i: particle type j, or a wall.
@@ -163,6 +169,8 @@ pub struct Ledger {
     /// The balance at the first set-up (the residual's zero), J.
     baseline: f64,
     started: bool,
+    /// The implicit rolling model's spin updates since the start.
+    pub spin: SpinEnergy,
 }
 
 /// One row of the ledger, J.
@@ -249,6 +257,7 @@ impl Ledger {
             last_total: None,
             baseline: 0.0,
             started: false,
+            spin: SpinEnergy::default(),
         })
     }
 
@@ -270,6 +279,7 @@ impl Ledger {
         self.last_total = None;
         self.baseline = 0.0;
         self.started = false;
+        self.spin = SpinEnergy::default();
     }
 
     /// Start a force evaluation of `n` particles: clear the channels and the stored sums.
@@ -440,9 +450,11 @@ impl Ledger {
     /// The ledger's terms now.
     pub fn balance(&self, p: &Particles) -> Balance {
         let (ke_translational, ke_rotational) = kinetic_energy(p);
-        let w = &self.work;
+        let mut w = self.work;
+        w[P_TAN] += self.spin.torque_work;
+        w[P_TOTAL] += self.spin.torque_work;
         let tangential_absorbed = w[Q_TAN] - w[P_TAN];
-        let rolling_absorbed = -w[P_ROLL];
+        let rolling_absorbed = -w[P_ROLL] + self.spin.dissipated;
         Balance {
             ke_translational,
             ke_rotational,

@@ -48,6 +48,16 @@ pub enum DeckAnswer {
     Number(f64),
 }
 
+/// A fix's part in the implicit rolling friction ([`Fix::rolling_implicit`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RollingPart {
+    None,
+    /// Its contacts add to the rolling bounds.
+    Contacts,
+    /// It is the per-sphere pass (`fix eepa/rolling/implicit`).
+    Pass,
+}
+
 /// A fix. IDs are unique; `style` is the LIGGGHTS style name.
 pub trait Fix: Any {
     fn id(&self) -> &str;
@@ -113,6 +123,12 @@ pub trait Fix: Any {
     /// Whether the fix integrates particle motion (`fix nve/sphere`).
     fn integrates(&self) -> bool {
         false
+    }
+    /// Whether the fix's contacts use an implicit rolling model (`fix wall/gran ...
+    /// rolling_friction edem/implicit`), or the fix is the implicit rolling pass itself
+    /// (`fix ID all eepa/rolling/implicit`): the run then sums rolling bounds.
+    fn rolling_implicit(&self) -> RollingPart {
+        RollingPart::None
     }
     fn as_any(&self) -> &dyn Any;
 }

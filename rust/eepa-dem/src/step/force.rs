@@ -333,7 +333,7 @@ macro_rules! with_kernel {
     };
     (typed $resolved:expr, $k:ident => $body:expr) => {{
         use $crate::step::force::FixedSub;
-        use eepa_law::contact::{RollingCdt, RollingEdem, RollingEpsd2, RollingOff, TangentialHistory};
+        use eepa_law::contact::{RollingCdt, RollingEdem, RollingEdemImplicit, RollingEpsd2, RollingOff, TangentialHistory};
         use eepa_law::RollingModel;
         let resolved: &$crate::scene::materials::ResolvedGran = $resolved;
         match $crate::step::force::uniform_subs(&resolved.sub) {
@@ -341,6 +341,7 @@ macro_rules! with_kernel {
             Some((eepa_law::TangentialModel::History, RollingModel::Edem)) => $crate::with_kernel!(@subs FixedSub<TangentialHistory, RollingEdem>, resolved, $k => $body),
             Some((eepa_law::TangentialModel::History, RollingModel::Off)) => $crate::with_kernel!(@subs FixedSub<TangentialHistory, RollingOff>, resolved, $k => $body),
             Some((eepa_law::TangentialModel::History, RollingModel::Epsd2)) => $crate::with_kernel!(@subs FixedSub<TangentialHistory, RollingEpsd2>, resolved, $k => $body),
+            Some((eepa_law::TangentialModel::History, RollingModel::EdemImplicit)) => $crate::with_kernel!(@subs FixedSub<TangentialHistory, RollingEdemImplicit>, resolved, $k => $body),
             _ => $crate::with_kernel!(@subs $crate::step::force::AnySub, resolved, $k => $body),
         }
     }};
@@ -507,6 +508,8 @@ struct BlockWork<'a> {
     hits: &'a mut Vec<u32>,
     force: &'a mut [Vec3],
     torque: &'a mut [Vec3],
+    /// Rolling-bound sums (length n with an implicit rolling model, else empty).
+    bound: &'a mut [f64],
 }
 
 /// Whether an evaluation of `kernel` runs batched: the kernel has a batched form, the shear
@@ -521,8 +524,10 @@ fn runs_batched<K: ContactKernel, T: Tally<K>>(kernel: &K, update: bool, stride:
 /// batches of `X::N` contacts where the kernel has a batched form.
 #[inline(always)]
 fn block_forces<X: batch::Lanes, K: ContactKernel, T: Tally<K>>(kernel: &K, p: &ParticleView, n: usize, stride: usize, w: BlockWork, dt: f64, update: bool, tally: &mut T) {
-    let BlockWork { pairs, constants, history, touched, active, hits, force, torque } = w;
+    let BlockWork { pairs, constants, history, touched, active, hits, force, torque, bound } = w;
     let (force, torque) = (&mut force[..n], &mut torque[..n]);
+    let implicit = !bound.is_empty();
+    let bound = &mut bound[..if implicit { n } else { 0 }];
     let hits = touching_pairs(p, pairs, active, hits);
     let mut scalar_from = 0;
     // The batched form has no per-contact kinematics to show a tally: it runs untallied only.
@@ -568,6 +573,7 @@ fn block_forces<X: batch::Lanes, K: ContactKernel, T: Tally<K>>(kernel: &K, p: &
             if o.valid {
                 let (f, ti, tj, s) = (batch::lane3(o.force_i), batch::lane3(o.torque_i), batch::lane3(o.torque_j), batch::lane3(o.shear));
                 let max_overlap = o.max_overlap.to_array();
+                let (bound_i, bound_j) = (o.bound_i.to_array(), o.bound_j.to_array());
                 for l in 0..X::N {
                     let (k, (i, j)) = (ks[l], ij[l]);
                     touched[k] = true;
@@ -577,6 +583,10 @@ fn block_forces<X: batch::Lanes, K: ContactKernel, T: Tally<K>>(kernel: &K, p: &
                     let out = PairOutput { force: [f[0][l], f[1][l], f[2][l]], torque_i: [ti[0][l], ti[1][l], ti[2][l]], torque_j: [tj[0][l], tj[1][l], tj[2][l]] };
                     // SAFETY: i, j < n (see above); `force` and `torque` have length n.
                     unsafe { add_pair_unchecked(force, torque, i, j, &out) };
+                    if implicit {
+                        bound[i] += bound_i[l];
+                        bound[j] += bound_j[l];
+                    }
                 }
             } else {
                 // An edge case in some lane (coincident centres, zero overlap): one by one.
@@ -585,6 +595,10 @@ fn block_forces<X: batch::Lanes, K: ContactKernel, T: Tally<K>>(kernel: &K, p: &
                     touched[k] = true;
                     let fc = contact(kernel, p, pairs[k], constants[k], &mut history[k * stride..(k + 1) * stride], dt, update, tally);
                     add_pair(force, torque, i, j, &PairOutput { force: fc.force_i, torque_i: fc.torque_i, torque_j: fc.torque_j });
+                    if implicit {
+                        bound[i] += fc.rolling_bound_i;
+                        bound[j] += fc.rolling_bound_j;
+                    }
                 }
             }
         }
@@ -598,6 +612,10 @@ fn block_forces<X: batch::Lanes, K: ContactKernel, T: Tally<K>>(kernel: &K, p: &
         touched[k] = true;
         let fc = contact(kernel, p, pair, constants[k], &mut history[k * stride..(k + 1) * stride], dt, update, tally);
         add_pair(force, torque, i, j, &PairOutput { force: fc.force_i, torque_i: fc.torque_i, torque_j: fc.torque_j });
+        if implicit {
+            bound[i] += fc.rolling_bound_i;
+            bound[j] += fc.rolling_bound_j;
+        }
     }
 }
 
@@ -653,7 +671,8 @@ fn add_pair(force: &mut [Vec3], torque: &mut [Vec3], i: usize, j: usize, o: &Pai
 }
 
 /// The pair style's forces, added to `f` and `torque` (which hold zeros: pair forces come
-/// first in a step).
+/// first in a step), and with an implicit rolling model each particle's rolling-bound share
+/// to `bound` (zeros; empty otherwise), summed in the same block order.
 ///
 /// The summation order is fixed by the pair list alone, never by the thread count, so every
 /// thread count gives the same bits: the list is cut into blocks of about [`BLOCK_PAIRS`](crate::step::contacts::BLOCK_PAIRS)
@@ -663,8 +682,11 @@ fn add_pair(force: &mut [Vec3], torque: &mut [Vec3], i: usize, j: usize, o: &Pai
 /// rayon has more than one thread and the tally records nothing; a deck of fewer than
 /// [`BLOCK_PAIRS`](crate::step::contacts::BLOCK_PAIRS) pairs has one block and LIGGGHTS' own order (each particle's pairs in list
 /// order). A recording `tally` (the energy ledger) sees every contact, block by block in order.
-pub fn pair_forces<K: ContactKernel, T: Tally<K>>(kernel: &K, p: ParticleView, contacts: &mut PairContacts, f: &mut [Vec3], torque: &mut [Vec3], dt: f64, update: bool, tally: &mut T) {
+#[allow(clippy::too_many_arguments)]
+pub fn pair_forces<K: ContactKernel, T: Tally<K>>(kernel: &K, p: ParticleView, contacts: &mut PairContacts, f: &mut [Vec3], torque: &mut [Vec3], bound: &mut [f64], dt: f64, update: bool, tally: &mut T) {
     let (p, n) = p.trimmed();
+    let implicit = !bound.is_empty();
+    assert!(!implicit || bound.len() == n, "rolling bounds of {} particles, but {n} particles", bound.len());
     let stride = contacts.stride;
     let PairContacts { pairs, constants, history, touched, active, blocks, .. } = contacts;
     let f = &mut f[..n];
@@ -674,7 +696,7 @@ pub fn pair_forces<K: ContactKernel, T: Tally<K>>(kernel: &K, p: ParticleView, c
     {
         let (mut pairs, mut constants) = (&pairs[..], &constants[..]);
         let (mut history, mut touched, mut active) = (&mut history[..], &mut touched[..], &mut active[..]);
-        let mut direct = Some((&mut *f, &mut *torque));
+        let mut direct = Some((&mut *f, &mut *torque, &mut *bound));
         for block in blocks.iter_mut() {
             let len = block.pairs.len();
             let (bp, rp) = pairs.split_at(len);
@@ -683,16 +705,17 @@ pub fn pair_forces<K: ContactKernel, T: Tally<K>>(kernel: &K, p: ParticleView, c
             let (bt, rt) = std::mem::take(&mut touched).split_at_mut(len);
             let (ba, ra) = std::mem::take(&mut active).split_at_mut(len);
             (pairs, constants, history, touched, active) = (rp, rc, rh, rt, ra);
-            let (force, torque) = match direct.take() {
-                Some((f, t)) => (f, t),
+            let (force, torque, bound) = match direct.take() {
+                Some((f, t, b)) => (f, t, b),
                 None => {
                     // Zeros: new entries are, and the sums below clear what they add.
                     block.force.resize(n, [0.0; 3]);
                     block.torque.resize(n, [0.0; 3]);
-                    (&mut block.force[..], &mut block.torque[..])
+                    block.bound.resize(if implicit { n } else { 0 }, 0.0);
+                    (&mut block.force[..], &mut block.torque[..], &mut block.bound[..])
                 }
             };
-            work.push(BlockWork { pairs: bp, constants: bc, history: bh, touched: bt, active: ba, hits: &mut block.hits, force, torque });
+            work.push(BlockWork { pairs: bp, constants: bc, history: bh, touched: bt, active: ba, hits: &mut block.hits, force, torque, bound });
         }
     }
     let wide = runs_batched::<K, T>(kernel, update, stride) && batch::wide_lanes();
@@ -713,6 +736,12 @@ pub fn pair_forces<K: ContactKernel, T: Tally<K>>(kernel: &K, p: ParticleView, c
                 tq[d] += bt[d];
             }
             (*bf, *bt) = ([0.0; 3], [0.0; 3]);
+        }
+        if implicit {
+            for (b, bb) in bound[block.touches.clone()].iter_mut().zip(&mut block.bound[block.touches.clone()]) {
+                *b += *bb;
+                *bb = 0.0;
+            }
         }
     }
 }

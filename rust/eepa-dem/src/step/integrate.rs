@@ -3,7 +3,14 @@
 //!
 //! initial: v += dt/2 f/m; x += dt v; ω += dt/2 τ/(0.4 m R²)
 //! final:   v += dt/2 f/m;            ω += dt/2 τ/(0.4 m R²)
+//!
+//! With an implicit rolling model (`rolling_friction edem/implicit`) each spin update of both
+//! half steps is `eepa_law::rolling::implicit_spin_kick` against the sphere's rolling bound,
+//! which the contacts of the last force evaluation summed (`Particles::rolling_bound`): the
+//! same place as LIGGGHTS + eepa, where the plugin's fix runs that update just before
+//! nve/sphere's (see DESIGN.md, "Implicit rolling friction").
 
+use eepa_law::rolling::implicit_spin_kick;
 use eepa_law::Vec3;
 use rayon::prelude::*;
 
@@ -62,58 +69,131 @@ impl Cache {
     }
 }
 
+/// What the implicit spin updates took out of the rotational kinetic energy, J, for the
+/// energy ledger: `dissipated` (½ I (|ω*|² − |ω|²) ≥ 0 per update) and `torque_work`, the
+/// part of the other torques' work that the ledger's trapezoid at full-step spins misses when
+/// the final update moves ω off ω* (dt/2 (ω* − ω)·τ).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SpinEnergy {
+    pub dissipated: f64,
+    pub torque_work: f64,
+}
+
+/// The spin update of one half step: nve/sphere's, or against the rolling bound.
+#[inline(always)]
+fn spin_kick(omega: &mut Vec3, torque: &Vec3, dtirotate: f64, bound: Option<f64>) {
+    match bound {
+        None => kick(omega, torque, dtirotate),
+        Some(b) => *omega = implicit_spin_kick(*omega, *torque, dtirotate, b).0,
+    }
+}
+
+/// The implicit updates of the particles in `groupbit`, serially, with their energy (the
+/// ledger runs serially anyway); `final_half` adds the torque-work term.
+#[allow(clippy::too_many_arguments)]
+fn spin_kicks_with_energy(p: &mut Particles, groupbit: u32, all: bool, dt: f64, dtirotate: &[f64], energy: &mut SpinEnergy, final_half: bool) {
+    let n = p.len();
+    for i in 0..n {
+        if !(all || p.mask[i] & groupbit != 0) {
+            continue;
+        }
+        let (omega, free) = implicit_spin_kick(p.omega[i], p.torque[i], dtirotate[i], p.rolling_bound[i]);
+        let inertia = INERTIA * p.mass[i] * p.radius[i] * p.radius[i];
+        let sq = |w: Vec3| w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
+        energy.dissipated += 0.5 * inertia * (sq(free) - sq(omega));
+        if final_half {
+            let t = p.torque[i];
+            energy.torque_work += 0.5 * dt * ((free[0] - omega[0]) * t[0] + (free[1] - omega[1]) * t[1] + (free[2] - omega[2]) * t[2]);
+        }
+        p.omega[i] = omega;
+    }
+}
+
 /// First half of the step: velocities and spins by half a step, positions by a whole one.
-pub fn initial_integrate(p: &mut Particles, groupbit: u32, dt: f64, cache: &mut Cache) {
+/// `energy`: with an implicit rolling bound, what its updates dissipate (energy ledger only).
+pub fn initial_integrate(p: &mut Particles, groupbit: u32, dt: f64, cache: &mut Cache, energy: Option<&mut SpinEnergy>) {
     cache.ensure(p, dt);
+    let implicit = p.rolling_bound.len() == p.len() && !p.is_empty();
     let dtv = dt;
     let all = p.mask.iter().all(|&m| m & groupbit != 0);
-    let Particles { mask, x, v, omega, f, torque, .. } = p;
+    if let (true, Some(energy)) = (implicit, energy) {
+        spin_kicks_with_energy(p, groupbit, all, dt, &cache.dtirotate, energy, false);
+        translate(p, groupbit, all, dtv, &cache.dtfm);
+        return;
+    }
+    let Particles { mask, x, v, omega, f, torque, rolling_bound, .. } = p;
     let n = x.len();
     let (x, v, omega, f, torque, mask) = (&mut x[..n], &mut v[..n], &mut omega[..n], &f[..n], &torque[..n], &mask[..n]);
     let (dtfm, dtirotate) = (&cache.dtfm[..n], &cache.dtirotate[..n]);
+    let bound = |i: usize| implicit.then(|| rolling_bound[i]);
     #[inline(always)]
-    fn one(x: &mut Vec3, v: &mut Vec3, omega: &mut Vec3, f: &Vec3, torque: &Vec3, dtfm: f64, dtirotate: f64, dtv: f64) {
+    #[allow(clippy::too_many_arguments)]
+    fn one(x: &mut Vec3, v: &mut Vec3, omega: &mut Vec3, f: &Vec3, torque: &Vec3, dtfm: f64, dtirotate: f64, dtv: f64, bound: Option<f64>) {
         kick(v, f, dtfm);
         x[0] += dtv * v[0];
         x[1] += dtv * v[1];
         x[2] += dtv * v[2];
-        kick(omega, torque, dtirotate);
+        spin_kick(omega, torque, dtirotate, bound);
     }
     if n < PARALLEL_MIN || rayon::current_num_threads() == 1 {
         for i in 0..n {
             if all || mask[i] & groupbit != 0 {
-                one(&mut x[i], &mut v[i], &mut omega[i], &f[i], &torque[i], dtfm[i], dtirotate[i], dtv);
+                one(&mut x[i], &mut v[i], &mut omega[i], &f[i], &torque[i], dtfm[i], dtirotate[i], dtv, bound(i));
             }
         }
     } else {
         x.par_iter_mut().zip(v.par_iter_mut()).zip(omega.par_iter_mut()).enumerate().with_min_len(PARALLEL_MIN / 2).for_each(|(i, ((x, v), omega))| {
             if all || mask[i] & groupbit != 0 {
-                one(x, v, omega, &f[i], &torque[i], dtfm[i], dtirotate[i], dtv);
+                one(x, v, omega, &f[i], &torque[i], dtfm[i], dtirotate[i], dtv, bound(i));
             }
         });
     }
 }
 
-/// Second half: velocities and spins by half a step with the new forces.
-pub fn final_integrate(p: &mut Particles, groupbit: u32, dt: f64, cache: &mut Cache) {
+/// The velocity and position part of the first half step alone (the ledger's serial path).
+fn translate(p: &mut Particles, groupbit: u32, all: bool, dtv: f64, dtfm: &[f64]) {
+    for i in 0..p.len() {
+        if all || p.mask[i] & groupbit != 0 {
+            kick(&mut p.v[i], &p.f[i], dtfm[i]);
+            for d in 0..3 {
+                p.x[i][d] += dtv * p.v[i][d];
+            }
+        }
+    }
+}
+
+/// Second half: velocities and spins by half a step with the new forces (`energy` as for
+/// [`initial_integrate`]).
+pub fn final_integrate(p: &mut Particles, groupbit: u32, dt: f64, cache: &mut Cache, energy: Option<&mut SpinEnergy>) {
     cache.ensure(p, dt);
+    let implicit = p.rolling_bound.len() == p.len() && !p.is_empty();
     let all = p.mask.iter().all(|&m| m & groupbit != 0);
-    let Particles { mask, v, omega, f, torque, .. } = p;
+    if let (true, Some(energy)) = (implicit, energy) {
+        spin_kicks_with_energy(p, groupbit, all, dt, &cache.dtirotate, energy, true);
+        for i in 0..p.len() {
+            if all || p.mask[i] & groupbit != 0 {
+                kick(&mut p.v[i], &p.f[i], cache.dtfm[i]);
+            }
+        }
+        return;
+    }
+    let Particles { mask, v, omega, f, torque, rolling_bound, .. } = p;
     let n = v.len();
     let (v, omega, f, torque, mask) = (&mut v[..n], &mut omega[..n], &f[..n], &torque[..n], &mask[..n]);
     let (dtfm, dtirotate) = (&cache.dtfm[..n], &cache.dtirotate[..n]);
+    let bound = |i: usize| implicit.then(|| rolling_bound[i]);
     if n < PARALLEL_MIN || rayon::current_num_threads() == 1 {
         for i in 0..n {
             if all || mask[i] & groupbit != 0 {
                 kick(&mut v[i], &f[i], dtfm[i]);
-                kick(&mut omega[i], &torque[i], dtirotate[i]);
+                spin_kick(&mut omega[i], &torque[i], dtirotate[i], bound(i));
             }
         }
     } else {
         v.par_iter_mut().zip(omega.par_iter_mut()).enumerate().with_min_len(PARALLEL_MIN / 2).for_each(|(i, (v, omega))| {
             if all || mask[i] & groupbit != 0 {
                 kick(v, &f[i], dtfm[i]);
-                kick(omega, &torque[i], dtirotate[i]);
+                spin_kick(omega, &torque[i], dtirotate[i], bound(i));
             }
         });
     }
@@ -130,8 +210,8 @@ mod tests {
         p.v[0] = [0.1, 0.0, 0.0];
         let mut c = Cache::default();
         for _ in 0..10 {
-            initial_integrate(&mut p, 1, 1e-3, &mut c);
-            final_integrate(&mut p, 1, 1e-3, &mut c);
+            initial_integrate(&mut p, 1, 1e-3, &mut c, None);
+            final_integrate(&mut p, 1, 1e-3, &mut c, None);
         }
         assert!((p.x[0][0] - 1e-3).abs() < 1e-18);
     }
@@ -144,8 +224,8 @@ mod tests {
         let dt = 1e-3;
         let mut c = Cache::default();
         for _ in 0..100 {
-            initial_integrate(&mut p, 1, dt, &mut c);
-            final_integrate(&mut p, 1, dt, &mut c);
+            initial_integrate(&mut p, 1, dt, &mut c, None);
+            final_integrate(&mut p, 1, dt, &mut c, None);
         }
         let t: f64 = 0.1;
         assert!((p.x[0][2] + 0.5 * 9.81 * t * t).abs() < 1e-12);

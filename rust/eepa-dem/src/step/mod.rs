@@ -100,6 +100,9 @@ pub struct StepState {
     pub run_started: Option<Instant>,
     /// The energy ledger (`eepa-dem -energy FILE`), fed by the pair and wall loops.
     pub energy: Option<Box<Ledger>>,
+    /// Some contact of the run uses an implicit rolling model: the force loops sum each
+    /// sphere's rolling bound (set at set-up, [`implicit_rolling`]).
+    pub implicit_rolling: bool,
 }
 
 /// The parts of the engine a step works on, lent for one call.
@@ -306,12 +309,35 @@ fn rebuild(w: &mut World, when: Sort) -> Result<(), String> {
     Ok(())
 }
 
+/// Whether the run's contacts use an implicit rolling model, and an error where a deck has
+/// them only at walls without naming the pass: LIGGGHTS + eepa creates its fix from the pair
+/// style only (a wall is created inside LIGGGHTS' own fix creation, where adding another fix
+/// is unsafe), so the same deck is refused here too.
+fn implicit_rolling(w: &World) -> Result<bool, String> {
+    use fix::RollingPart;
+    let pair = w.state.law.as_ref().is_some_and(|l| l.spec.rolling.is_implicit());
+    let named = w.fixes.iter().any(|f| f.rolling_implicit() == RollingPart::Pass);
+    let wall = w.fixes.iter().find(|f| f.rolling_implicit() == RollingPart::Contacts);
+    if let (Some(f), false, false) = (wall, pair, named) {
+        return Err(format!(
+            "fix {} wall/gran: rolling_friction edem/implicit needs the per-sphere pass: add 'fix eepa_rolling all eepa/rolling/implicit' to the deck (or use rolling_friction edem/implicit in pair_style gran, which adds it)",
+            f.id()
+        ));
+    }
+    Ok(pair || wall.is_some())
+}
+
 /// Clear forces, then pre_force, pair forces, post_force.
 fn compute_forces(w: &mut World, update: bool) {
     {
+        let implicit = w.state.implicit_rolling;
         let p = &mut w.scene.particles;
         p.f.iter_mut().for_each(|f| *f = [0.0; 3]);
         p.torque.iter_mut().for_each(|t| *t = [0.0; 3]);
+        p.rolling_bound.clear();
+        if implicit {
+            p.rolling_bound.resize(p.len(), 0.0);
+        }
     }
     w.each_fix(update, |f, ctx| f.pre_force(ctx));
     let n = w.scene.particles.len();
@@ -319,7 +345,7 @@ fn compute_forces(w: &mut World, update: bool) {
         ledger.begin_forces(n);
     }
     if let Some(law) = w.state.law.as_ref() {
-        let crate::scene::particles::Particles { kind, x, v, omega, radius, mass, f, torque, .. } = &mut w.scene.particles;
+        let crate::scene::particles::Particles { kind, x, v, omega, radius, mass, f, torque, rolling_bound, .. } = &mut w.scene.particles;
         let view = ParticleView { kind, x, v, omega, radius, mass };
         let contacts = &mut w.state.contacts;
         let dt = w.settings.dt;
@@ -331,13 +357,13 @@ fn compute_forces(w: &mut World, update: bool) {
                     force::pair_constants(&k, view, contacts);
                 }
                 let mut tally = energy::LedgerTally { ledger, layout: energy::Layout::of(law) };
-                force::pair_forces(&k, view, contacts, f, torque, dt, update, &mut tally)
+                force::pair_forces(&k, view, contacts, f, torque, rolling_bound, dt, update, &mut tally)
             }),
             None => crate::with_kernel!(typed law, k => {
                 if contacts.constants.len() != contacts.pairs.len() {
                     force::pair_constants(&k, view, contacts);
                 }
-                force::pair_forces(&k, view, contacts, f, torque, dt, update, &mut ())
+                force::pair_forces(&k, view, contacts, f, torque, rolling_bound, dt, update, &mut ())
             }),
         }
     }
@@ -351,6 +377,7 @@ pub fn setup(w: &mut World) -> Result<(), String> {
     w.scene.domain()?;
     resolve_pair(w)?;
     w.each_fix_result(false, |f, ctx| f.init(ctx))?;
+    w.state.implicit_rolling = implicit_rolling(w)?;
     for warning in timestep::check(w.scene, w.state.law.as_ref(), w.fixes, w.settings.dt) {
         w.out.warning(&warning);
     }

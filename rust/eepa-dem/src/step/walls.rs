@@ -53,6 +53,9 @@ pub fn primitive_wall<K: ContactKernel, T: Tally<K>>(
             p.f[i][d] += c.force_i[d];
             p.torque[i][d] += c.torque_i[d];
         }
+        if let Some(b) = p.rolling_bound.get_mut(i) {
+            *b += c.rolling_bound_i;
+        }
     }
 }
 
@@ -133,6 +136,9 @@ pub fn mesh_wall<K: ContactKernel, T: Tally<K>>(
         for d in 0..3 {
             p.f[i][d] += c.force_i[d];
             p.torque[i][d] += c.torque_i[d];
+        }
+        if let Some(b) = p.rolling_bound.get_mut(i) {
+            *b += c.rolling_bound_i;
         }
         let f_pw = [p.f[i][0] - f_old[0], p.f[i][1] - f_old[1], p.f[i][2] - f_old[2]];
         mesh.add_contribution(p.x[i], tc.delta, f_pw);

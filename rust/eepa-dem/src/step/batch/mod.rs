@@ -81,6 +81,9 @@ pub struct Output<X> {
     pub force_i: V<X>,
     pub torque_i: V<X>,
     pub torque_j: V<X>,
+    /// Each body's rolling-bound share (`edem/implicit`; zero otherwise), N m.
+    pub bound_i: X,
+    pub bound_j: X,
     pub max_overlap: X,
     pub shear: V<X>,
     /// Every lane had distinct centres and a positive overlap. Otherwise the lanes are
@@ -326,13 +329,20 @@ pub fn contacts<X: Lanes, N: LaneLaw>(p: &Params<X, N>, b: &Input<X>, dt: f64, r
         }
         _ => ([zero; 3], [zero; 3]),
     };
+    // rolling.rs: `edem_bound`.
+    let (bound_i, bound_j) = if rolling.is_implicit() {
+        let resistance = p.rolling_friction * normal.friction_normal.abs();
+        (resistance * b.radius_i, resistance * b.radius_j)
+    } else {
+        (zero, zero)
+    };
 
     // Assembly (contact.rs: assemble), rolling torques added last.
     let tor = [en[1] * ft[2] - en[2] * ft[1], en[2] * ft[0] - en[0] * ft[2], en[0] * ft[1] - en[1] * ft[0]];
     let force_i: V<X> = each3!(c => normal.force * en[c] + ft[c]);
     let torque_i: V<X> = each3!(c => -lever_i * tor[c] + rolling_i[c]);
     let torque_j: V<X> = each3!(c => -lever_j * tor[c] + rolling_j[c]);
-    Output { force_i, torque_i, torque_j, max_overlap: normal.max_overlap, shear, valid }
+    Output { force_i, torque_i, torque_j, bound_i, bound_j, max_overlap: normal.max_overlap, shear, valid }
 }
 
 /// EDEM's rolling torque on one body: −μr |Fn| R ω̂ (rolling.rs: `edem`), +0 while not spinning.
@@ -346,7 +356,7 @@ fn edem_torque<X: Lanes>(resistance: X, radius: X, omega: V<X>) -> V<X> {
 
 /// Whether [`contacts`] covers the sub-models (tangential, rolling) of a run.
 pub const fn covers(tangential: eepa_law::TangentialModel, rolling: RollingModel) -> bool {
-    matches!(tangential, eepa_law::TangentialModel::History) && matches!(rolling, RollingModel::Off | RollingModel::Cdt | RollingModel::Edem)
+    matches!(tangential, eepa_law::TangentialModel::History) && matches!(rolling, RollingModel::Off | RollingModel::Cdt | RollingModel::Edem | RollingModel::EdemImplicit)
 }
 
 /// Lane `k` of each component.
@@ -480,7 +490,7 @@ mod tests {
         let dt = 1e-6;
         let mut reached = std::collections::BTreeSet::new();
         for round in 0..rounds {
-            let rolling = [RollingModel::Off, RollingModel::Cdt, RollingModel::Edem][round % 3];
+            let rolling = [RollingModel::Off, RollingModel::Cdt, RollingModel::Edem, RollingModel::EdemImplicit][round % 4];
             let laws: Vec<L> = (0..X::N).map(|_| law(&mut rng)).collect();
             let cases: Vec<Case> = (0..X::N).map(|_| case(&mut rng, rolling)).collect();
             let constants: Vec<[f64; 4]> = (0..X::N)
@@ -507,12 +517,17 @@ mod tests {
             assert!(out.valid);
             let (f, ti, tj, s) = (lane3(out.force_i), lane3(out.torque_i), lane3(out.torque_j), lane3(out.shear));
             let max = out.max_overlap.to_array();
+            let (bi, bj) = (out.bound_i.to_array(), out.bound_j.to_array());
             for (k, c) in cases.iter().enumerate() {
                 let kin = pair_kinematics(&c.bodies).expect("touching");
                 let mut h = c.history;
                 let scalar = contact::pair(&model(&laws[k]), &c.sub, &kin, &c.bodies, &constants[k], dt, &mut h, true);
                 let batched = bits([f[0][k], f[1][k], f[2][k]], [ti[0][k], ti[1][k], ti[2][k]], [tj[0][k], tj[1][k], tj[2][k]], [max[k], s[0][k], s[1][k], s[2][k]]);
                 assert_eq!(batched, bits(scalar.force_i, scalar.torque_i, scalar.torque_j, h), "round {round}, lane {k} of {}, {rolling:?}", X::N);
+                assert_eq!((bi[k].to_bits(), bj[k].to_bits()), (scalar.rolling_bound_i.to_bits(), scalar.rolling_bound_j.to_bits()), "bounds, round {round}, lane {k}");
+                if rolling.is_implicit() {
+                    assert_eq!(scalar.rolling_bound_i, c.sub.rolling_friction * scalar.normal.friction_normal_force.abs() * c.bodies.radius_i);
+                }
                 reached.insert((format!("{:?}", scalar.normal.branch), scalar.sliding));
             }
         }

@@ -65,13 +65,39 @@ impl Fix for NveSphere {
         self.cache.invalidate();
     }
     fn initial_integrate(&mut self, ctx: &mut FixContext) {
-        integrate::initial_integrate(&mut ctx.scene.particles, self.groupbit, ctx.dt, &mut self.cache);
+        let spin = ctx.energy.as_deref_mut().map(|l| &mut l.spin);
+        integrate::initial_integrate(&mut ctx.scene.particles, self.groupbit, ctx.dt, &mut self.cache, spin);
     }
     fn final_integrate(&mut self, ctx: &mut FixContext) {
-        integrate::final_integrate(&mut ctx.scene.particles, self.groupbit, ctx.dt, &mut self.cache);
+        let spin = ctx.energy.as_deref_mut().map(|l| &mut l.spin);
+        integrate::final_integrate(&mut ctx.scene.particles, self.groupbit, ctx.dt, &mut self.cache, spin);
     }
     fn integrates(&self) -> bool {
         true
+    }
+    fn as_any(&self) -> &dyn Any {
+        self
+    }
+}
+
+/// `fix ID all eepa/rolling/implicit`: the per-sphere pass of the implicit rolling friction,
+/// named. LIGGGHTS + eepa needs it in a deck whose only implicit contacts are at walls (a wall
+/// cannot create a fix in LIGGGHTS); a pair style with `rolling_friction edem/implicit`
+/// creates it there by itself. Here the pass is part of nve/sphere's spin update, so the
+/// fix only marks it as present.
+pub struct RollingPass {
+    pub id: String,
+}
+
+impl Fix for RollingPass {
+    fn id(&self) -> &str {
+        &self.id
+    }
+    fn style(&self) -> &str {
+        "eepa/rolling/implicit"
+    }
+    fn rolling_implicit(&self) -> crate::step::fix::RollingPart {
+        crate::step::fix::RollingPart::Pass
     }
     fn as_any(&self) -> &dyn Any {
         self

@@ -47,6 +47,13 @@ impl Fix for WallGran {
     fn style(&self) -> &str {
         "wall/gran"
     }
+    fn rolling_implicit(&self) -> crate::step::fix::RollingPart {
+        if self.spec.rolling.is_implicit() {
+            crate::step::fix::RollingPart::Contacts
+        } else {
+            crate::step::fix::RollingPart::None
+        }
+    }
     fn init(&mut self, ctx: &mut FixContext) -> Result<(), String> {
         let scene = &*ctx.scene;
         let domain = scene.domain()?;
