@@ -1,6 +1,7 @@
 //! Results do not depend on the number of threads: a deck large enough for the parallel pair
 //! loop (more than 4096 listed pairs) gives bit-identical dumps with 1 and 2 rayon threads, for
-//! both batched laws (`edinburgh/stiffness` with `cdt`, `eepa` with `edem`).
+//! both batched laws (`edinburgh/stiffness` with `cdt`, `eepa` with `edem` and with
+//! `edem/implicit`, whose rolling bounds are summed block by block like the forces).
 
 mod common;
 
@@ -33,9 +34,13 @@ fix tube all wall/gran model hertz tangential history primitive type 2 zcylinder
 ";
 
 fn dense_deck_with(file: &str, steps: u32, eepa: bool) -> String {
+    dense_deck_rolling(file, steps, eepa, "edem")
+}
+
+fn dense_deck_rolling(file: &str, steps: u32, eepa: bool, rolling: &str) -> String {
     let mut s = deck_head(2, -0.008, 0.03);
-    s.push_str(if eepa {
-        EEPA_MATERIALS
+    s.push_str(&if eepa {
+        EEPA_MATERIALS.replace("rolling_friction edem", &format!("rolling_friction {rolling}"))
     } else {
         "fix m1 all property/global youngsModulus peratomtype 5e7 5e7\n\
          fix m2 all property/global poissonsRatio peratomtype 0.3 0.3\n\
@@ -53,6 +58,7 @@ fn dense_deck_with(file: &str, steps: u32, eepa: bool) -> String {
          pair_coeff * *\n\
          fix base all wall/gran model hertz tangential history primitive type 2 zplane 0.0\n\
          fix tube all wall/gran model hertz tangential history primitive type 2 zcylinder 0.0065 0 0\n"
+            .to_string()
     });
     let mut seed = 42u64;
     let mut rnd = || {
@@ -83,10 +89,10 @@ fn dense_deck_with(file: &str, steps: u32, eepa: bool) -> String {
 
 #[test]
 fn one_and_two_threads_give_bit_identical_results() {
-    for eepa in [false, true] {
+    for (eepa, rolling) in [(false, "cdt"), (true, "edem"), (true, "edem/implicit")] {
         let dir = tempfile::tempdir().unwrap();
         for (threads, file) in [("1", "dump.one"), ("2", "dump.two")] {
-            std::fs::write(dir.path().join("in.dense"), dense_deck_with(file, 300, eepa)).unwrap();
+            std::fs::write(dir.path().join("in.dense"), dense_deck_rolling(file, 300, eepa, rolling)).unwrap();
             let mut cmd = assert_cmd::Command::cargo_bin("eepa-dem").unwrap();
             // The edinburgh deck sets the count through rayon's variable, the eepa deck
             // through the command line.
@@ -111,6 +117,6 @@ fn one_and_two_threads_give_bit_identical_results() {
         let one = std::fs::read_to_string(dir.path().join("dump.one")).unwrap();
         let two = std::fs::read_to_string(dir.path().join("dump.two")).unwrap();
         assert!(one.lines().count() > 2000);
-        assert!(one == two, "the dumps differ between 1 and 2 threads (eepa: {eepa})");
+        assert!(one == two, "the dumps differ between 1 and 2 threads (eepa: {eepa}, {rolling})");
     }
 }

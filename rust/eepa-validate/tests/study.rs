@@ -83,6 +83,7 @@ fn config(out: &Path) -> StudyConfig {
         vary: vec![Knob::Rolling],
         skins: vec![],
         wall_moduli: vec![],
+        base_vars: Vec::new(),
         rolling: vec!["off".into()],
         vary_dts: vec![2e-6],
         fill_dts: vec![],

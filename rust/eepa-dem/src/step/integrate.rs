@@ -230,4 +230,63 @@ mod tests {
         let t: f64 = 0.1;
         assert!((p.x[0][2] + 0.5 * 9.81 * t * t).abs() < 1e-12);
     }
+
+    /// A sphere held by an implicit rolling bound C under a constant torque τ: below C it
+    /// never turns; above it, it spins up at (τ − C)/I, from the first step.
+    #[test]
+    fn an_applied_torque_turns_a_sphere_only_beyond_its_rolling_bound() {
+        let (radius, mass, dt) = (5e-4, 2.3e-6, 1e-6);
+        let inertia = INERTIA * mass * radius * radius;
+        let bound = 2e-8;
+        for (torque, steps) in [(0.999 * bound, 5000), (1.5 * bound, 5000), (3.0 * bound, 5000)] {
+            let mut p = Particles::default();
+            p.push(1, 1, [0.0; 3], radius, 4350.0, mass);
+            p.torque[0] = [0.0, torque, 0.0];
+            p.rolling_bound = vec![bound];
+            let mut c = Cache::default();
+            let mut energy = SpinEnergy::default();
+            for _ in 0..steps {
+                initial_integrate(&mut p, 1, dt, &mut c, Some(&mut energy));
+                final_integrate(&mut p, 1, dt, &mut c, Some(&mut energy));
+            }
+            let omega = p.omega[0][1];
+            if torque < bound {
+                assert_eq!(p.omega[0], [0.0; 3], "τ below the bound turned the sphere");
+                // The discrete books still close: what each update takes out of ω* is the
+                // torque's work that the ledger's trapezoid at ω = 0 does not see.
+                assert!((energy.dissipated - energy.torque_work).abs() <= 1e-12 * energy.torque_work);
+            } else {
+                let expected = (torque - bound) / inertia * steps as f64 * dt;
+                assert!((omega - expected).abs() <= 1e-9 * expected, "ω {omega} against (τ − C) t / I = {expected}");
+                // The bound's work: C times the angle turned, within the integration's O(dt).
+                let angle = 0.5 * expected * steps as f64 * dt;
+                assert!((energy.dissipated / (bound * angle) - 1.0).abs() < 1e-3, "{} vs {}", energy.dissipated, bound * angle);
+            }
+        }
+    }
+
+    /// Without a ledger (and in parallel) the implicit update is the same arithmetic.
+    #[test]
+    fn the_implicit_update_does_not_depend_on_the_ledger() {
+        let mut a = Particles::default();
+        for k in 0..3000 {
+            a.push(k + 1, 1, [k as f64 * 1e-3, 0.0, 0.0], 5e-4, 4350.0, 2.3e-6);
+            a.omega[k as usize] = [(k % 7) as f64 - 3.0, 1.0, -((k % 5) as f64)];
+            a.torque[k as usize] = [1e-8, -2e-8 * (k % 3) as f64, 5e-9];
+        }
+        a.rolling_bound = (0..3000).map(|k| (k % 4) as f64 * 1e-8).collect();
+        let mut b = a.clone();
+        let (mut ca, mut cb) = (Cache::default(), Cache::default());
+        let mut energy = SpinEnergy::default();
+        for _ in 0..20 {
+            initial_integrate(&mut a, 1, 1e-6, &mut ca, None);
+            final_integrate(&mut a, 1, 1e-6, &mut ca, None);
+            initial_integrate(&mut b, 1, 1e-6, &mut cb, Some(&mut energy));
+            final_integrate(&mut b, 1, 1e-6, &mut cb, Some(&mut energy));
+        }
+        assert_eq!(a.omega, b.omega);
+        assert_eq!(a.v, b.v);
+        assert_eq!(a.x, b.x);
+        assert!(energy.dissipated > 0.0);
+    }
 }

@@ -81,6 +81,7 @@ pub fn deck_vars(config: &StudyConfig, out: &Path) -> Vec<(String, String)> {
 fn point_vars(ctx: &RunContext, out: &Path, variant: &Variant, dt_s: f64) -> Result<Vec<(String, String)>> {
     let mut v = deck_vars(ctx.config, out);
     v.extend(time_vars(ctx.scale, dt_s)?);
+    v.extend(ctx.config.base_vars.iter().cloned());
     v.extend(variant.vars.iter().cloned());
     Ok(v)
 }

@@ -100,6 +100,8 @@ pub struct StudyConfig {
     pub skins: Vec<String>,
     pub wall_moduli: Vec<String>,
     pub rolling: Vec<String>,
+    /// Deck variables of every point's stages (`--set`), before the variant's own.
+    pub base_vars: Vec<(String, String)>,
     /// Steps of the knob variants, s.
     pub vary_dts: Vec<f64>,
     /// Steps at which the fill alone is run (its own stability limit), s.
