@@ -246,13 +246,32 @@ fn packing(dump_file: &str) -> String {
 
 #[test]
 fn adhesive_packing_settling_under_gravity_balances_its_energy() {
+    settling_packing_balances("edem");
+}
+
+/// The implicit rolling friction books its dissipation from each spin update (never negative)
+/// and keeps the balance closed as tightly as the explicit form.
+#[test]
+fn adhesive_packing_with_implicit_rolling_friction_balances_its_energy() {
+    settling_packing_balances("edem/implicit");
+}
+
+fn settling_packing_balances(rolling: &str) {
+    let packing = |dump: &str| packing(dump).replace("rolling_friction edem\n", &format!("rolling_friction {rolling}\n"));
     let dir = tempfile::tempdir().unwrap();
     let rows = run_ledger(dir.path(), &packing("dump.energy"));
+    // The implicit update can only take energy out. The explicit torque, reversing a spin
+    // within a step, also puts some in (the chatter): its booked dissipation goes down at times.
+    let decreasing = rows.windows(2).filter(|w| w[1]["d_rolling"] < w[0]["d_rolling"]).count();
+    println!("{rolling}: rolling dissipation fell over {decreasing} of {} thermo intervals", rows.len() - 1);
+    if rolling == "edem/implicit" {
+        assert_eq!(decreasing, 0, "{rolling}: rolling dissipation decreased");
+    }
     let last = rows.last().unwrap();
     let input = last["w_gravity"] + rows[0]["ke_translational"];
     let residual = max_abs(&rows, "residual");
     println!(
-        "adhesive packing: input {input:e} J; plastic {:e}, damping {:e}, friction {:e}, rolling {:e}; stored {:e}; KE {:e}; max |residual| {:e} ({:e} of the input)",
+        "adhesive packing, {rolling}: input {input:e} J; plastic {:e}, damping {:e}, friction {:e}, rolling {:e}; stored {:e}; KE {:e}; max |residual| {:e} ({:e} of the input)",
         last["d_plastic"],
         last["d_damping"],
         last["d_friction"],

@@ -725,6 +725,11 @@ fn every_registered_combination_runs() {
         ("hooke/stiffness", "edem"),
         ("hertz", "edem"),
         ("edinburgh/stiffness", "edem"),
+        ("eepa", "edem/implicit"),
+        ("hooke", "edem/implicit"),
+        ("hooke/stiffness", "edem/implicit"),
+        ("hertz", "edem/implicit"),
+        ("edinburgh/stiffness", "edem/implicit"),
     ] {
         for tangential in ["off", "no_history", "history"] {
             let mut deck = two_sphere_deck(Model::Eepa, SEPARATING, HeadOn { steps: 60, ..IMPACT }, "");
