@@ -48,3 +48,15 @@ pub fn compiled_repo() -> PathBuf {
         .canonicalize()
         .unwrap_or_else(|_| Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join(".."))
 }
+
+/// A deck variable given on the command line as NAME=VALUE (`--set`): LIGGGHTS' `-var NAME
+/// VALUE` for every stage a command runs.
+pub fn parse_deck_var(text: &str) -> Result<(String, String), String> {
+    match text.split_once('=') {
+        Some((name, value)) if !name.is_empty() && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') => {
+            Ok((name.to_string(), value.to_string()))
+        }
+        _ => Err(format!("{text:?}: expected NAME=VALUE with a deck variable name (letters, digits, _)")),
+    }
+}
+

@@ -85,6 +85,11 @@ struct Args {
     /// Keep the saved states (*.restart) of the runs.
     #[arg(long)]
     keep_restarts: bool,
+    /// A deck variable for every stage of every run (the fill included), NAME=VALUE,
+    /// repeatable: e.g. `--set rolling=edem/implicit` runs the test with the implicit rolling
+    /// friction.
+    #[arg(long = "set", value_parser = eepa_validate::parse_deck_var)]
+    set: Vec<(String, String)>,
     /// Project root [default: found from the current folder].
     #[arg(long)]
     repo: Option<PathBuf>,
@@ -138,6 +143,7 @@ fn main() -> ExitCode {
         analyse_only: args.analyse_only,
         resume: args.resume,
         keep_restarts: args.keep_restarts,
+        vars: args.set,
         invocation,
     };
     let outcome = match execute(config) {

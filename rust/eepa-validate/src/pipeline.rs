@@ -98,6 +98,8 @@ pub struct Config {
     /// Reuse every stage already done in OUT/runs; run only what is missing.
     pub resume: bool,
     pub keep_restarts: bool,
+    /// Deck variables of every stage (`--set`), after the harness's own.
+    pub vars: Vec<(String, String)>,
     /// The command line the harness was started with, for the report.
     pub invocation: String,
 }
@@ -296,6 +298,7 @@ fn vars(config: &Config, out: &Path, extra: &[(&str, String)]) -> Vec<(String, S
         ("model".to_string(), config.model.name().to_string()),
         ("out".to_string(), out.display().to_string()),
     ];
+    v.extend(config.vars.iter().cloned());
     v.extend(extra.iter().map(|(k, x)| (k.to_string(), x.clone())));
     v
 }
@@ -657,6 +660,7 @@ mod tests {
 
     fn config(engines: &str, noise: NoiseMethod, twins: usize) -> Config {
         Config {
+            vars: Vec::new(),
             repo: crate::compiled_repo(),
             decks: None,
             scale: "ci".into(),

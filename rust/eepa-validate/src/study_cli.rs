@@ -13,15 +13,6 @@ use eepa_validate::study::{self, Knob, StudyConfig};
 #[derive(Debug, Clone)]
 pub struct Steps(Vec<f64>);
 
-fn parse_set(text: &str) -> Result<(String, String), String> {
-    match text.split_once('=') {
-        Some((name, value)) if !name.is_empty() && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') => {
-            Ok((name.to_string(), value.to_string()))
-        }
-        _ => Err(format!("{text:?}: expected NAME=VALUE with a deck variable name (letters, digits, _)")),
-    }
-}
-
 fn parse_steps(text: &str) -> Result<Steps, String> {
     study::parse_dts_us(text).map(Steps)
 }
@@ -88,7 +79,7 @@ pub struct StudyArgs {
     /// A deck variable for every point's stages (consolidation and unconfined; not the shared
     /// fill), NAME=VALUE, repeatable: e.g. `--set rolling=edem/implicit` runs the whole sweep
     /// with the implicit rolling friction.
-    #[arg(long = "set", value_parser = parse_set)]
+    #[arg(long = "set", value_parser = eepa_validate::parse_deck_var)]
     set: Vec<(String, String)>,
     /// Project root [default: found from the current folder].
     #[arg(long)]

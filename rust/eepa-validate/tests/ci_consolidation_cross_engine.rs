@@ -18,6 +18,17 @@ const TWO_ENGINES: bool = true;
 
 #[test]
 fn ci_consolidation_cross_engine() {
+    cross_engine(&[]);
+}
+
+/// The same with the implicit rolling friction (`rolling_friction edem/implicit`, through
+/// every stage): LIGGGHTS + eepa with the plugin's per-sphere pass against eepa-dem.
+#[test]
+fn ci_consolidation_cross_engine_with_implicit_rolling_friction() {
+    cross_engine(&["--set", "rolling=edem/implicit"]);
+}
+
+fn cross_engine(extra: &[&str]) {
     let repo = eepa_validate::compiled_repo();
     let (model, engines, kinds) = if TWO_ENGINES {
         (
@@ -50,8 +61,9 @@ fn ci_consolidation_cross_engine() {
             engines,
             "--twins",
             "2",
-            "--out",
         ])
+        .args(extra)
+        .arg("--out")
         .arg(out.path())
         .output()
         .unwrap();

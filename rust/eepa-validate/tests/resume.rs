@@ -46,6 +46,7 @@ fn finished_run(out: &Path) {
 
 fn config(out: &Path) -> Config {
     Config {
+        vars: Vec::new(),
         analyse_only: false,
         resume: true,
         keep_restarts: true,

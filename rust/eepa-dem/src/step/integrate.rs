@@ -289,4 +289,55 @@ mod tests {
         assert_eq!(a.x, b.x);
         assert!(energy.dissipated > 0.0);
     }
+
+    /// Under a constant torque τ below the bound C, explicit EDEM rolling friction does not
+    /// hold the sphere: its torque, evaluated at the half-step spin, reverses with the spin and
+    /// the sphere creeps round at a mean rate that shrinks only in proportion to dt; the
+    /// implicit form holds it at every step. This is why the explicit consolidation is still
+    /// moving at 0.125 µs (validation/speed-vs-error.md): C/I of a loaded millimetre sphere
+    /// is ~1e8 rad/s².
+    #[test]
+    fn explicit_rolling_friction_creeps_under_a_held_torque_at_a_rate_proportional_to_dt() {
+        let (radius, mass) = (5e-4, 1.3e-6);
+        let inertia = INERTIA * mass * radius * radius;
+        let bound = 2e-5;
+        let torque = 0.6 * bound;
+        let mut rates = Vec::new();
+        for dt in [1e-6, 5e-7, 2.5e-7, 1.25e-7] {
+            let steps = (2e-3 / dt) as usize;
+            let mut p = Particles::default();
+            p.push(1, 1, [0.0; 3], radius, 4350.0, mass);
+            let mut c = Cache::default();
+            let mut turned = 0.0;
+            // Velocity Verlet as the step runs it: the torque is evaluated after the first half.
+            let explicit = |omega: Vec3| {
+                let r = eepa_law::rolling::edem(bound / radius, 1.0, radius, omega, None).torque_i;
+                [r[0], torque + r[1], r[2]]
+            };
+            p.torque[0] = explicit(p.omega[0]);
+            for _ in 0..steps {
+                initial_integrate(&mut p, 1, dt, &mut c, None);
+                p.torque[0] = explicit(p.omega[0]);
+                final_integrate(&mut p, 1, dt, &mut c, None);
+                turned += p.omega[0][1] * dt;
+            }
+            let rate = turned / (steps as f64 * dt);
+            eprintln!("dt {dt:e} s: explicit creep {rate:.4e} rad/s (C dt / I = {:.4e})", bound * dt / inertia);
+            rates.push(rate);
+        }
+        for w in rates.windows(2) {
+            assert!(w[0] > 0.0 && (w[0] / w[1] - 2.0).abs() < 0.2, "creep does not halve with dt: {rates:?}");
+        }
+        // The implicit form at the coarsest step: not a turn.
+        let mut p = Particles::default();
+        p.push(1, 1, [0.0; 3], radius, 4350.0, mass);
+        p.torque[0] = [0.0, torque, 0.0];
+        p.rolling_bound = vec![bound];
+        let mut c = Cache::default();
+        for _ in 0..2000 {
+            initial_integrate(&mut p, 1, 1e-6, &mut c, None);
+            final_integrate(&mut p, 1, 1e-6, &mut c, None);
+        }
+        assert_eq!(p.omega[0], [0.0; 3]);
+    }
 }

@@ -29,6 +29,7 @@ pub fn copy_dir(from: &Path, to: &Path) {
 #[allow(dead_code)] // not every test file that shares this module needs it
 pub fn fixture_config(out: &Path) -> Config {
     Config {
+        vars: Vec::new(),
         repo: eepa_validate::compiled_repo(),
         decks: None,
         scale: "ci".into(),
