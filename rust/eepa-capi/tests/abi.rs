@@ -8,8 +8,8 @@ use eepa_capi::ffi::{
     eepa_status_EEPA_ERR_INVALID_INPUT, eepa_status_EEPA_ERR_INVALID_PARAM, EEPA_ABI_VERSION, EEPA_MAX_HISTORY,
 };
 use eepa_capi::{
-    eepa_abi_version, eepa_contact, eepa_default_params, eepa_last_error, eepa_last_error_param, eepa_normal_force,
-    eepa_prepare,
+    eepa_abi_version, eepa_contact, eepa_default_params, eepa_implicit_spin_kick, eepa_last_error, eepa_last_error_param,
+    eepa_normal_force, eepa_prepare,
 };
 use proptest::prelude::*;
 
@@ -213,4 +213,47 @@ fn contact_rolling_reads_the_eepa_friction_normal_force_as_both_engines_do() {
     let overlap = 1e-5;
     assert!((coulomb + 0.85 * fn_coulomb * 5e-4).abs() < 1e-18, "{coulomb}");
     assert!((eepa + 0.85 * (fn_eepa + 600.0 * overlap) * 5e-4).abs() < 1e-15 * 0.85 * 5e-4, "{eepa}");
+}
+
+#[test]
+fn the_implicit_rolling_model_reports_bounds_and_the_spin_kick_applies_them() {
+    // edem/implicit: no torque, each body's bound share μr |Fn| R (contact output and
+    // eepa_rolling_torque alike), and eepa_implicit_spin_kick stops or shortens a spin.
+    let prepared = prepare(&eepa_params { rolling_model: 4, tangential_model: 0, ..defaults() }).unwrap();
+    let input = eepa_contact_input {
+        delta: [0.0, 0.0, 1e-3 - 1e-5],
+        radius_i: 5e-4,
+        radius_j: 4e-4,
+        mass_i: 2.3e-6,
+        mass_j: 1.2e-6,
+        velocity_i: [0.0; 3],
+        velocity_j: [0.0; 3],
+        omega_i: [2.0, 0.0, 0.0],
+        omega_j: [0.0, 1.0, 0.0],
+        dt: 1e-6,
+        update_history: 1,
+    };
+    let mut history = [0.0; EEPA_MAX_HISTORY as usize];
+    let mut out = eepa_contact_output::default();
+    assert_eq!(unsafe { eepa_contact(&prepared, &input, history.as_mut_ptr(), &mut out) }, 0, "{}", last_error());
+    assert_eq!(out.torque_i, [0.0; 3]);
+    assert!((out.rolling_bound_i - 0.85 * out.normal_force.abs() * 5e-4).abs() < 1e-18);
+    assert!((out.rolling_bound_j - 0.85 * out.normal_force.abs() * 4e-4).abs() < 1e-18);
+
+    let d = 0.5e-6 / (0.4 * 2.3e-6 * 5e-4 * 5e-4);
+    let mut omega = [2.0, 0.0, 0.0];
+    assert_eq!(unsafe { eepa_implicit_spin_kick(omega.as_mut_ptr(), [0.0; 3].as_ptr(), d, 3.0 / d) }, 0);
+    assert_eq!(omega, [0.0; 3]);
+    let mut omega = [2.0, 0.0, 0.0];
+    assert_eq!(unsafe { eepa_implicit_spin_kick(omega.as_mut_ptr(), [0.0; 3].as_ptr(), d, 0.5 / d) }, 0);
+    assert!((omega[0] - 1.5).abs() < 1e-12);
+    // Bad input is refused and leaves the spin alone.
+    for (torque, dtirotate, bound) in [([f64::NAN, 0.0, 0.0], d, 1.0), ([0.0; 3], 0.0, 1.0), ([0.0; 3], d, -1.0), ([0.0; 3], d, f64::INFINITY)] {
+        let mut omega = [2.0, 0.0, 0.0];
+        let status = unsafe { eepa_implicit_spin_kick(omega.as_mut_ptr(), torque.as_ptr(), dtirotate, bound) };
+        assert_eq!(status, eepa_status_EEPA_ERR_INVALID_INPUT as i32, "{torque:?} {dtirotate} {bound}");
+        assert_eq!(omega, [2.0, 0.0, 0.0]);
+        assert!(!last_error().is_empty());
+    }
+    assert_ne!(unsafe { eepa_implicit_spin_kick(std::ptr::null_mut(), [0.0; 3].as_ptr(), d, 1.0) }, 0);
 }
