@@ -95,6 +95,7 @@ impl Engine {
             Some(k) => self.fixes[k] = fix,
             None => self.fixes.push(fix),
         }
+        self.uses_group(format!("fix {id}"), group);
         self.fixes_changed = true;
         Ok(())
     }
@@ -259,6 +260,7 @@ impl Engine {
         let k = self.fixes.iter().position(|f| f.id() == id).ok_or_else(|| format!("fix '{id}' does not exist"))?;
         let mut fix = self.fixes.remove(k);
         fix.remove(&mut self.scene);
+        self.releases_group(&format!("fix {id}"));
         self.fixes_changed = true;
         Ok(())
     }

@@ -9,6 +9,7 @@
 mod atoms;
 mod eval;
 mod fix_commands;
+mod groups;
 mod outputs;
 mod restart;
 mod run;
@@ -67,8 +68,10 @@ pub struct Engine {
     /// atime + (step − atimestep)·dt, re-based whenever dt changes).
     pub time_origin: f64,
     pub time_origin_step: u64,
-    /// Group names by bit (bit 0 = `all`).
+    /// Group names by bit (bit 0 = `all`; an empty name is a slot `group ID delete` freed).
     pub groups: Vec<String>,
+    /// What refers to a group by name (`group ID delete` refuses while one does).
+    pub group_users: groups::GroupUsers,
     /// Show a progress bar on stderr for long runs when stderr is a terminal.
     pub progress: bool,
     /// Whether any run has set up (for `run N pre no`).
@@ -101,6 +104,7 @@ impl Engine {
             time_origin: 0.0,
             time_origin_step: 0,
             groups: vec!["all".into()],
+            group_users: Vec::new(),
             progress: true,
             has_run: false,
             fixes_changed: false,
@@ -128,6 +132,7 @@ impl Engine {
             "dimension" => one_of(args, &[&["3"]], "dimension"),
             "processors" => Ok(()),
             "region" => self.region(args),
+            "group" => self.group(args),
             "create_box" => self.create_box(args),
             "neighbor" => self.neighbor(args),
             "neigh_modify" => self.neigh_modify(args),
@@ -202,7 +207,7 @@ impl Engine {
             .iter()
             .position(|g| g == name)
             .map(|k| 1u32 << k)
-            .ok_or_else(|| format!("group '{name}' does not exist (only 'all' is supported)"))
+            .ok_or_else(|| format!("group '{name}' does not exist"))
     }
 
     /// The parts a time step works on.

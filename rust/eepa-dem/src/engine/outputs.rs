@@ -30,6 +30,7 @@ impl Engine {
             other => return Err(format!("compute style '{other}' is not supported (erotate/sphere, contact/atom, property/atom, reduce)")),
         };
         self.computes.push(c);
+        self.uses_group(format!("compute {}", args[0]), &args[1]);
         Ok(())
     }
 
@@ -37,6 +38,7 @@ impl Engine {
         let id = arg(args, 0, "uncompute ID")?;
         let k = self.computes.iter().position(|c| c.id() == id).ok_or_else(|| format!("compute '{id}' does not exist"))?;
         self.computes.remove(k);
+        self.releases_group(&format!("compute {id}"));
         Ok(())
     }
 
@@ -60,6 +62,7 @@ impl Engine {
             }
         }
         self.dumps.push(d);
+        self.uses_group(format!("dump {}", args[0]), &args[1]);
         Ok(())
     }
 
@@ -73,6 +76,7 @@ impl Engine {
         let id = arg(args, 0, "undump ID")?;
         let k = self.dumps.iter().position(|d| d.id == id).ok_or_else(|| format!("dump '{id}' does not exist"))?;
         self.dumps.remove(k);
+        self.releases_group(&format!("dump {id}"));
         Ok(())
     }
 }
