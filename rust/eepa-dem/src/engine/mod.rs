@@ -137,6 +137,7 @@ impl Engine {
             "neighbor" => self.neighbor(args),
             "neigh_modify" => self.neigh_modify(args),
             "timestep" => self.timestep(args),
+            "reset_timestep" => self.reset_timestep(args),
             "fix" => self.fix(args, vars),
             "unfix" => self.unfix(args),
             "pair_style" => self.pair_style(args),

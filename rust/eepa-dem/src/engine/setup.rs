@@ -150,6 +150,32 @@ impl Engine {
         Ok(())
     }
 
+    /// `reset_timestep N` (Update::reset_timestep): the step number becomes N; the time is
+    /// re-based as LIGGGHTS does (atime += (N − atimestep) dt with atimestep the current
+    /// step, not below 0), and every fix is
+    /// told (insertion keeps its schedule's distance, fix ave/time refuses a step past its
+    /// next sample).
+    pub(super) fn reset_timestep(&mut self, args: &[String]) -> Result<(), String> {
+        let [n] = args else {
+            return Err("expected 'reset_timestep N'".into());
+        };
+        let new = integer(n, "reset_timestep step")?;
+        if new < 0 {
+            return Err("Timestep must be >= 0".into());
+        }
+        let (new, old) = (new as u64, self.step);
+        for f in self.fixes.iter_mut() {
+            f.reset_timestep(new, old)?;
+        }
+        // LIGGGHTS' atime is the time at atimestep = the current step (a run ends with
+        // Update::update_time), then moves by the steps the numbering moved.
+        let now = self.time();
+        self.time_origin = (now + (new as i64 - old as i64) as f64 * self.settings.dt).max(0.0);
+        self.time_origin_step = new;
+        self.step = new;
+        Ok(())
+    }
+
     pub(super) fn pair_style(&mut self, args: &[String]) -> Result<(), String> {
         match args.first().map(|s| s.as_str()) {
             Some("gran") => {}

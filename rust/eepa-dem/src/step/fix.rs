@@ -108,6 +108,11 @@ pub trait Fix: Any {
     fn insertion_radius(&self) -> f64 {
         0.0
     }
+    /// `reset_timestep`: the step number changed from `old` to `new` (LIGGGHTS'
+    /// `Fix::reset_timestep`); an error stops the command.
+    fn reset_timestep(&mut self, _new: u64, _old: u64) -> Result<(), String> {
+        Ok(())
+    }
     /// Particles were removed or reordered: `kept[new] = old` index.
     fn particles_removed(&mut self, _kept: &[usize]) {}
     /// `f_ID` (no index).

@@ -192,6 +192,13 @@ impl Fix for FixAveTime {
         }
         Ok(())
     }
+    /// FixAveTime::reset_timestep.
+    fn reset_timestep(&mut self, new: u64, _old: u64) -> Result<(), String> {
+        if new > self.nvalid {
+            return Err(format!("Fix ave/time missed timestep (fix {}: its next sample is step {}, the new step {new})", self.id, self.nvalid));
+        }
+        Ok(())
+    }
     fn deck_requests(&self, step: u64, _setup: bool) -> Vec<DeckRequest> {
         if step != self.nvalid {
             return Vec::new();

@@ -908,6 +908,14 @@ impl Fix for Insert {
     fn insertion_radius(&self) -> f64 {
         self.dist.max_radius
     }
+    /// FixInsert::reset_timestep: the next insertion keeps its distance in steps (0, no
+    /// further insertion, stays 0).
+    fn reset_timestep(&mut self, new: u64, old: u64) -> Result<(), String> {
+        if self.next_step > 0 {
+            self.next_step = (self.next_step as i64 + (new as i64 - old as i64)).max(0) as u64;
+        }
+        Ok(())
+    }
     fn wants_rebuild(&self, ctx: &FixContext) -> bool {
         self.next_step == ctx.step && self.most_recent != Some(ctx.step)
     }
