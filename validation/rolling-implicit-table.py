@@ -35,8 +35,6 @@ def study_rows(folder):
 def points(label, folder):
     out = []
     for row in study_rows(folder):
-        if row["variant"] not in ("paper", "twin"):
-            continue
         dt = f"{float(row['dt_us']):g}"
         record = os.path.join(folder, "runs", row["engine"], row["variant"], f"dt_{dt}us", "consolidate", "consolidation.txt")
         rho = densities(record) if os.path.exists(record) else {}
@@ -80,7 +78,7 @@ def main(out, specs):
         key = (r["label"], r["engine"])
         if key not in refs or r["dt_us"] < refs[key]["dt_us"]:
             refs[key] = r
-    rows.sort(key=lambda r: (r["label"], r["engine"], r["variant"] != "paper", r["dt_us"]))
+    rows.sort(key=lambda r: (r["label"], r["engine"], r["variant"] != "paper", r["variant"], r["dt_us"]))
     os.makedirs(out, exist_ok=True)
     header = ["sweep", "engine", "variant", "dt_us", "status", "cpu_s"]
     header += [f"rho_{l}_kgm3" for l in LEVELS_KPA] + [f"err_rho_{l}" for l in LEVELS_KPA]
