@@ -74,10 +74,11 @@ typedef enum eepa_rolling_model {
                                     * mu_r |Fn| R_i, applied by eepa_implicit_spin_kick */
 } eepa_rolling_model;
 
-/* Which normal force bounds the tangential force. */
+/* Which normal force bounds the tangential force and the rolling torque. */
 typedef enum eepa_friction_limit {
     EEPA_FRICTION_COULOMB = 0,  /* mu |Fn| (LIGGGHTS `tangential history`) */
-    EEPA_FRICTION_EEPA = 1      /* mu |Fn + kadh delta^chi - f0| (Thakur et al. 2014) */
+    EEPA_FRICTION_EEPA = 1,     /* mu |Fn + kadh delta^chi - f0| (Thakur et al. 2014) */
+    EEPA_FRICTION_REPULSIVE = 2 /* mu max(Fn, 0): none while the contact pulls */
 } eepa_friction_limit;
 
 /* A field of eepa_params: which one a failed eepa_prepare was about (eepa_last_error_param). */

@@ -9,9 +9,10 @@
  *        coefficientRestitution; coefficientFriction / coefficientRollingFriction as the
  *        tangential / rolling models ask)
  *
- * Settings: `tangential_damping on|off` (default on, as LIGGGHTS' own models) and
+ * Settings: `tangential_damping on|off` (default on, as LIGGGHTS' own models),
  * `eepaFrictionLimit on|off` (default off: LIGGGHTS' mu |Fn|; on: mu |Fn + kadh delta^chi - f0|,
- * Thakur et al. 2014, for the tangential and rolling models that read sidata.Fn).
+ * Thakur et al. 2014) and `eepaRepulsiveFriction on|off` (default off; on: mu max(Fn, 0), no
+ * friction while the contact pulls), for the tangential and rolling models that read sidata.Fn.
  *
  * The line below is read by the build (style_normal_model.h); 40 is an identifier that
  * LIGGGHTS 3.8 does not use (it takes 0-4 and 8-12).
@@ -44,7 +45,7 @@ public:
           tangential_stiffness_ratio(NULL), restitution(NULL),
           // The settings' defaults, also for a pair style re-created from a restart file,
           // which LIGGGHTS builds without parsing settings.
-          tangential_damping(true), eepa_friction_limit(false)
+          tangential_damping(true), eepa_friction_limit(false), eepa_repulsive_friction(false)
     {
         EepaShim::check_library(lmp);
         // The law's whole state is the maximum overlap of the contact (eepa_normal_force
@@ -59,6 +60,7 @@ public:
     {
         settings.registerOnOff("tangential_damping", tangential_damping, true);
         settings.registerOnOff("eepaFrictionLimit", eepa_friction_limit, false);
+        settings.registerOnOff("eepaRepulsiveFriction", eepa_repulsive_friction, false);
     }
 
     inline void postSettings(IContactHistorySetup *, ContactModelBase *) {}
@@ -66,6 +68,10 @@ public:
     void connectToProperties(PropertyRegistry &registry)
     {
         static const char *caller = "model eepa";
+        if (eepa_friction_limit && eepa_repulsive_friction)
+            error->all(FLERR, "model eepa: settings 'eepaFrictionLimit on' and 'eepaRepulsiveFriction on' are "
+                              "alternatives (the normal force that bounds friction is Fn + kadh delta^chi - f0 "
+                              "or max(Fn, 0)): turn one off");
         registry.registerProperty(EepaShim::LOADING_STIFFNESS, &EepaShim::createLoadingStiffness);
         registry.registerProperty(EepaShim::UNLOADING_STIFFNESS, &EepaShim::createUnloadingStiffness);
         registry.registerProperty(EepaShim::ADHESION_STIFFNESS, &EepaShim::createAdhesionStiffness);
@@ -105,7 +111,9 @@ public:
                 p.rolling_friction = 0.0;
                 p.tangential_model = EEPA_TANGENTIAL_OFF;
                 p.rolling_model = EEPA_ROLLING_OFF;
-                p.friction_limit = eepa_friction_limit ? EEPA_FRICTION_EEPA : EEPA_FRICTION_COULOMB;
+                p.friction_limit = eepa_friction_limit      ? EEPA_FRICTION_EEPA
+                                   : eepa_repulsive_friction ? EEPA_FRICTION_REPULSIVE
+                                                             : EEPA_FRICTION_COULOMB;
                 p.tangential_damping = tangential_damping ? 1 : 0;
                 prepared.prepare(lmp, caller, i, j, p);
             }
@@ -144,8 +152,9 @@ public:
         if (sidata.contact_flags) *sidata.contact_flags |= CONTACT_NORMAL_MODEL;
 
         // LIGGGHTS' tangential and rolling models bound their forces by mu |sidata.Fn|: the law
-        // gives the normal force they should read (Fn itself, or with eepaFrictionLimit the
-        // EEPA limit's Fn + kadh delta^chi - f0, Thakur et al. 2014). The force applied is Fn.
+        // gives the normal force they should read (Fn itself; with eepaFrictionLimit the EEPA
+        // limit's Fn + kadh delta^chi - f0, Thakur et al. 2014; with eepaRepulsiveFriction
+        // max(Fn, 0)). The force applied is Fn.
         const double Fn = out.force;
         sidata.Fn = out.friction_normal_force;
         sidata.kn = out.normal_stiffness;
@@ -191,6 +200,7 @@ private:
     double **restitution;
     bool tangential_damping;
     bool eepa_friction_limit;
+    bool eepa_repulsive_friction;
     int history_offset;
     EepaShim::PreparedTable prepared;
 };

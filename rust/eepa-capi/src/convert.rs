@@ -36,6 +36,7 @@ pub fn params_to_c(p: &PairParams) -> eepa_params {
         friction_limit: match p.friction_limit {
             FrictionLimit::Coulomb => eepa_friction_limit_EEPA_FRICTION_COULOMB,
             FrictionLimit::Eepa => eepa_friction_limit_EEPA_FRICTION_EEPA,
+            FrictionLimit::Repulsive => eepa_friction_limit_EEPA_FRICTION_REPULSIVE,
         } as i32,
         tangential_damping: p.tangential_damping as i32,
     }
@@ -87,7 +88,8 @@ fn params_from_c(c: &eepa_params) -> Result<PairParams, Error> {
     let friction_limit = match c.friction_limit as u32 {
         eepa_friction_limit_EEPA_FRICTION_COULOMB => FrictionLimit::Coulomb,
         eepa_friction_limit_EEPA_FRICTION_EEPA => FrictionLimit::Eepa,
-        _ => return Err(bad_enum(Param::FrictionLimit, c.friction_limit, "0 (coulomb), 1 (eepa)")),
+        eepa_friction_limit_EEPA_FRICTION_REPULSIVE => FrictionLimit::Repulsive,
+        _ => return Err(bad_enum(Param::FrictionLimit, c.friction_limit, "0 (coulomb), 1 (eepa), 2 (repulsive)")),
     };
     if c.tangential_damping != 0 && c.tangential_damping != 1 {
         return Err(bad_enum(Param::TangentialDamping, c.tangential_damping, "0, 1"));

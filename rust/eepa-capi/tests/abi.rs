@@ -126,7 +126,7 @@ proptest! {
         ratio in 1.0f64..1000.0,
         rolling in 0i32..4,
         tangential in 0i32..3,
-        limit in 0i32..2,
+        limit in 0i32..3,
         e in 0.05f64..1.0,
         delta in finite_vec(1.2e-3),
         vi in finite_vec(10.0), vj in finite_vec(10.0), wi in finite_vec(1e3), wj in finite_vec(1e3),
@@ -180,6 +180,26 @@ fn eepa_friction_limit_is_the_normal_force_the_sub_models_read() {
     let mut out = eepa_normal_output::default();
     assert_eq!(unsafe { eepa_normal_force(&prepared, &input, history.as_mut_ptr(), &mut out) }, 0);
     assert_eq!(out.friction_normal_force, out.force + 600.0 * 1e-5 - -1e-4);
+}
+
+#[test]
+fn repulsive_friction_limit_reads_max_fn_zero_and_unknown_limits_are_refused() {
+    // On the adhesive branch (δ = 5e-6 after δmax = 1e-5) Fn = −kadh δ < 0: no friction.
+    let prepared = prepare(&eepa_params { friction_limit: 2, ..defaults() }).unwrap();
+    let input = eepa_normal_input { overlap: 5e-6, normal_velocity: 0.0, effective_mass: 1e-6 };
+    let mut history = [1e-5, 0.0, 0.0, 0.0];
+    let mut out = eepa_normal_output::default();
+    assert_eq!(unsafe { eepa_normal_force(&prepared, &input, history.as_mut_ptr(), &mut out) }, 0);
+    assert!(out.force < 0.0, "{}", out.force);
+    assert_eq!(out.friction_normal_force, 0.0);
+    // Pushing, it is Fn.
+    let input = eepa_normal_input { overlap: 2e-5, ..input };
+    assert_eq!(unsafe { eepa_normal_force(&prepared, &input, history.as_mut_ptr(), &mut out) }, 0);
+    assert_eq!(out.friction_normal_force, out.force);
+    let mut p = eepa_prepared::default();
+    let status = unsafe { eepa_prepare(&eepa_params { friction_limit: 3, ..defaults() }, &mut p) };
+    assert_eq!(status, eepa_status_EEPA_ERR_INVALID_PARAM as i32);
+    assert!(last_error().contains("2 (repulsive)"), "{}", last_error());
 }
 
 #[test]

@@ -54,6 +54,15 @@ fn unsupported_styles_and_keywords_are_named() {
         &format!("{HEAD}pair_style gran model edinburgh/stiffness tangential history\n"),
         &["in.deck:12: pair_style:", "fixKc on"],
     );
+    fails_with(
+        &format!("{HEAD}pair_style gran model eepa tangential history eepaFrictionLimit on eepaRepulsiveFriction on\n"),
+        &["in.deck:12: pair_style:", "'eepaFrictionLimit on' and 'eepaRepulsiveFriction on' are alternatives"],
+    );
+    fails_with(
+        &format!("{HEAD}pair_style gran model hertz tangential history eepaRepulsiveFriction on\n"),
+        &["in.deck:12: pair_style:", "setting 'eepaRepulsiveFriction' is not supported by model hertz"],
+    );
+    fails_with(&format!("{HEAD}pair_style gran model eepa tangential history eepaRepulsiveFriction maybe\n"), &["in.deck:12: pair_style:", "for eepaRepulsiveFriction, got 'maybe'"]);
 }
 
 #[test]

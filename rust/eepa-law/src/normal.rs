@@ -298,14 +298,26 @@ pub fn friction_adhesion<E: Exponents>(exponents: E, law: &NormalLaw, limit: Fri
 }
 
 /// The normal force that bounds the tangential force (and the rolling torque), N: Fn itself
-/// (Coulomb, as LIGGGHTS' `tangential history` applies it), or Fn + kadh δ^χ − f0 (the EEPA
+/// (Coulomb, as LIGGGHTS' `tangential history` applies it), Fn + kadh δ^χ − f0 (the EEPA
 /// limit of Thakur et al. 2014: friction measured from the adhesive limit, so that a contact
-/// pulled to −kadh δ^χ carries none). `adhesion` is [`friction_adhesion`].
+/// pulled to −kadh δ^χ carries none), or max(Fn, 0) (the repulsive part alone: a pulling
+/// contact carries none). `adhesion` is [`friction_adhesion`].
 #[inline(always)]
 pub fn friction_normal_force(law: &NormalLaw, limit: FrictionLimit, normal: &NormalForce, adhesion: f64) -> f64 {
     match limit {
         FrictionLimit::Coulomb => normal.force,
         FrictionLimit::Eepa => normal.force + adhesion - law.f0,
+        FrictionLimit::Repulsive => repulsive_part(normal.force),
+    }
+}
+
+/// max(Fn, 0), with +0.0 for every Fn ≤ 0 (the batched kernel's `select` gives the same bits).
+#[inline(always)]
+pub fn repulsive_part(force: f64) -> f64 {
+    if force > 0.0 {
+        force
+    } else {
+        0.0
     }
 }
 
@@ -521,5 +533,30 @@ mod tests {
         let law = params.validate().unwrap();
         let e = EepaNormal { law: &law, exponents: Linear }.evaluate(5e-6, 0.0, &c, &mut 1e-5);
         assert_eq!(e.contact.friction_normal_force, e.contact.force);
+    }
+
+    #[test]
+    fn repulsive_limit_reads_the_push_and_no_pull() {
+        use crate::params::PairParams;
+        let mut params = PairParams::default();
+        params.friction_limit = FrictionLimit::Repulsive;
+        params.normal.pull_off_force = -2e-3;
+        params.normal.restitution = 0.5;
+        let law = params.validate().unwrap();
+        let model = EepaNormal { law: &law, exponents: Linear };
+        let c = model.pair_constants(1e-6, 2.5e-4);
+        // Pushing (virgin branch, f0 smaller than k1 δ): the limit reads Fn itself.
+        let e = model.evaluate(1e-5, -0.01, &c, &mut 0.0);
+        assert!(e.contact.force > 0.0);
+        assert_eq!(e.contact.friction_normal_force, e.contact.force);
+        // Pulling: on the adhesive branch, by f0 alone at a fresh contact, and by damping while
+        // separating: +0.0 every time, where Coulomb's limit reads |Fn| > 0.
+        for (overlap, start, vn) in [(5e-6, 1e-5, 0.0), (1e-6, 0.0, 0.0), (1e-5, 1e-5, 1.0)] {
+            let e = model.evaluate(overlap, vn, &c, &mut start.clone());
+            assert!(e.contact.force < 0.0, "{overlap} {vn}: Fn = {}", e.contact.force);
+            assert_eq!(e.contact.friction_normal_force.to_bits(), 0.0f64.to_bits());
+        }
+        assert_eq!(repulsive_part(-0.0).to_bits(), 0.0f64.to_bits());
+        assert_eq!(repulsive_part(f64::NAN).to_bits(), 0.0f64.to_bits());
     }
 }

@@ -69,6 +69,9 @@ pub enum FrictionLimit {
     Coulomb,
     /// μ |Fn + kadh δ^χ − f0| (Thakur et al. 2014): friction measured from the adhesive limit.
     Eepa,
+    /// μ max(Fn, 0): only the repulsive part bounds friction, so a contact that pulls
+    /// (Fn < 0) neither slides against friction nor resists rolling.
+    Repulsive,
 }
 
 /// Everything the particle–particle contact needs for one type pair.

@@ -61,6 +61,8 @@ pub struct GranSpec {
     pub absolute_damping: bool,
     /// `eepaFrictionLimit` (eepa).
     pub eepa_friction_limit: bool,
+    /// `eepaRepulsiveFriction` (eepa): sliding and rolling bounded by max(Fn, 0).
+    pub eepa_repulsive_friction: bool,
     /// `torsionTorque` (rolling models; must be off).
     pub torsion_torque: bool,
 }
@@ -150,6 +152,7 @@ impl GranSpec {
             fix_kc: false,
             absolute_damping: false,
             eepa_friction_limit: false,
+            eepa_repulsive_friction: false,
             torsion_torque: false,
         };
         Ok((spec, i))
@@ -169,6 +172,7 @@ impl GranSpec {
                 "fixKc" if normal == NormalKind::EdinburghStiffness => self.fix_kc = on,
                 "absolute_damping" if normal == NormalKind::HookeStiffness => self.absolute_damping = on,
                 "eepaFrictionLimit" if normal == NormalKind::Eepa => self.eepa_friction_limit = on,
+                "eepaRepulsiveFriction" if normal == NormalKind::Eepa => self.eepa_repulsive_friction = on,
                 "torsionTorque" if self.rolling == RollingModel::Cdt || self.rolling == RollingModel::Epsd2 => {
                     if on {
                         return Err("setting 'torsionTorque on' is not supported".into());
@@ -188,7 +192,19 @@ impl GranSpec {
         if self.normal == NormalKind::EdinburghStiffness && !self.fix_kc {
             return Err("model edinburgh/stiffness needs 'fixKc on' (its fixKc off branch, the surface-energy adhesion, is not implemented)".into());
         }
+        if self.eepa_friction_limit && self.eepa_repulsive_friction {
+            return Err("settings 'eepaFrictionLimit on' and 'eepaRepulsiveFriction on' are alternatives (the normal force that bounds friction is Fn + kadh delta^chi - f0 or max(Fn, 0)): turn one off".into());
+        }
         Ok(())
+    }
+
+    /// Which normal force bounds sliding and rolling (model eepa's settings).
+    pub fn friction_limit(&self) -> FrictionLimit {
+        match (self.eepa_friction_limit, self.eepa_repulsive_friction) {
+            (true, _) => FrictionLimit::Eepa,
+            (false, true) => FrictionLimit::Repulsive,
+            (false, false) => FrictionLimit::Coulomb,
+        }
     }
 
     /// Whether `limitForce` is in effect.
@@ -427,7 +443,7 @@ impl ResolvedGran {
                         rolling_friction: 0.0,
                         tangential: spec.tangential,
                         rolling: spec.rolling,
-                        friction_limit: if spec.eepa_friction_limit { FrictionLimit::Eepa } else { FrictionLimit::Coulomb },
+                        friction_limit: spec.friction_limit(),
                         tangential_damping: spec.tangential_damping,
                     };
                     let law = params.validate().map_err(|err| {

@@ -196,6 +196,8 @@ pub struct EepaLanes<X> {
     tangential_damping: Mask<X>,
     /// The EEPA friction limit (Fn + kadh δ − f0) rather than Coulomb's (Fn).
     eepa_limit: Mask<X>,
+    /// The repulsive limit, max(Fn, 0).
+    repulsive_limit: Mask<X>,
     /// k2 = k1: no adhesive branch.
     elastic_only: Mask<X>,
 }
@@ -213,6 +215,7 @@ impl LaneLaw for &Law {
             tangential_stiffness_ratio: X::gather(|k| law(k).params.tangential_stiffness_ratio),
             tangential_damping: Mask::gather(|k| law(k).params.tangential_damping),
             eepa_limit: Mask::gather(|k| law(k).params.friction_limit == FrictionLimit::Eepa),
+            repulsive_limit: Mask::gather(|k| law(k).params.friction_limit == FrictionLimit::Repulsive),
             elastic_only: Mask::gather(|k| law(k).normal.adhesive_update == 0.0),
         }
     }
@@ -231,7 +234,9 @@ impl LaneLaw for &Law {
         let max_overlap = select(on_adhesive, p.adhesive_update * overlap, max_overlap);
         let force = -b.constants[0] * vn + hysteresis + p.f0;
         // friction_normal_force: the EEPA limit reads kadh δ on every branch when n = χ = 1.
+        // normal::repulsive_part: +0.0 unless Fn > 0.
         let friction_normal = select(p.eepa_limit, force + adhesion - p.f0, force);
+        let friction_normal = select(p.repulsive_limit.and(!force.gt(zero)), zero, friction_normal);
         NormalLanes {
             force,
             friction_normal,
@@ -454,7 +459,7 @@ mod tests {
         PairParams {
             normal,
             tangential_stiffness_ratio: rng.range(0.1, 1.0),
-            friction_limit: rng.pick(&[FrictionLimit::Coulomb, FrictionLimit::Eepa]),
+            friction_limit: rng.pick(&[FrictionLimit::Coulomb, FrictionLimit::Eepa, FrictionLimit::Repulsive]),
             tangential_damping: rng.next() < 0.5,
             ..PairParams::default()
         }
