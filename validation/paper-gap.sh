@@ -60,14 +60,15 @@ collect_one() {
     src=$work/$name
     dst=$repo/validation/results/paper-gap/$name
     [ -f "$src/summary.md" ] || { echo "$src: no report (run it first)" >&2; return 1; }
-    # fill-state.csv (coordination and filled density) is written by paper-gap-table.py from the packing.
+    # fill-state.csv (coordination, filled density, mass) and curves/dem/unloaded.csv (the platen
+    # height where each compression starts) are written by paper-gap-table.py from the run.
     python3 "$repo/validation/paper-gap-table.py" /dev/null "$name=$src" > /dev/null
     mkdir -p "$dst/curves/dem" "$dst/plots"
     cp "$src"/{summary.md,runs.csv,quantities.csv,fill-state.csv} "$dst/"
     cp "$src"/curves/{flow_function.csv,bulk_density_levels.csv} "$dst/curves/"
-    cp "$src"/curves/dem/*_smoothed.csv "$dst/curves/dem/"
-    [ -d "$src/curves/dem-twin1" ] && mkdir -p "$dst/curves/dem-twin1" && cp "$src"/curves/dem-twin1/*_smoothed.csv "$dst/curves/dem-twin1/"
-    cp "$src"/plots/unconfined_stress_strain.png "$src"/plots/bulk_density_stress.png "$dst/plots/"
+    cp "$src"/curves/dem/*_smoothed.csv "$src"/curves/dem/unloaded.csv "$dst/curves/dem/"
+    [ -d "$src/curves/dem-twin1" ] && mkdir -p "$dst/curves/dem-twin1" && cp "$src"/curves/dem-twin1/*_smoothed.csv "$dst/curves/dem-twin1/" && { [ -f "$src/curves/dem-twin1/unloaded.csv" ] && cp "$src/curves/dem-twin1/unloaded.csv" "$dst/curves/dem-twin1/" || true; }
+    cp "$src"/plots/unconfined_stress_strain.png "$dst/plots/"
     echo "collected $name"
 }
 
