@@ -28,23 +28,29 @@ k2low|k2=2.5e3|0
 vins03|vinsert=0.3|0
 vins2|vinsert=2|0
 platen0|platentype=2|0
-frep-platen0|frep=on platentype=2|0
-frep-vins2|frep=on vinsert=2|0
-frep-kadh300|frep=on kadh=300|0
-explicit-1us|rolling=edem dt=1e-6 chunk=1000 recevery=1000|0
-explicit-1us-frep|rolling=edem dt=1e-6 chunk=1000 recevery=1000 frep=on|0
+untrunc-frep|frep=on|1
+untrunc-frep-platen0|frep=on platentype=2|0
+untrunc-frep-explicit-1us|rolling=edem dt=1e-6 chunk=1000 recevery=1000 frep=on|0
 EOF
 }
 
 run_one() {
-    local work=$1 name=$2 line vars twins dem
+    local work=$1 name=$2 line vars twins dem root=$repo
     line=$(candidates | grep "^$name|") || { echo "unknown candidate '$name' (validation/paper-gap.sh list)" >&2; return 2; }
     vars=$(echo "$line" | cut -d'|' -f2)
     twins=$(echo "$line" | cut -d'|' -f3)
     dem=${EEPA_DEM:-$repo/target/release/eepa-dem}
-    if [ "$name" = untrunc ]; then
-        dem=${EEPA_DEM_UNTRUNC:?untrunc needs EEPA_DEM_UNTRUNC: an eepa-dem built with validation/results/paper-gap/untruncated-spring.patch}
-    fi
+    case $name in
+    untrunc*)
+        dem=${EEPA_DEM_UNTRUNC:?$name needs EEPA_DEM_UNTRUNC: an eepa-dem built with validation/results/paper-gap/untruncated-spring.patch}
+        # untrunc starts from the reference's fill (LIGGGHTS + eepa); the combinations fill in
+        # eepa-dem with the untruncated spring: a project root without the launcher in reach.
+        if [ "$name" != untrunc ]; then
+            root=$(mktemp -d)
+            for f in "$repo"/*; do [ "$(basename "$f")" = target ] || ln -s "$f" "$root/"; done
+        fi
+        ;;
+    esac
     # The reference set-up: implicit rolling at 2 us (records and checks at the same simulated
     # times as the decks' 1 us defaults); a candidate's variables come after and win.
     declare -A var=([rolling]=edem/implicit [dt]=2e-6 [chunk]=500 [recevery]=500)
@@ -52,7 +58,7 @@ run_one() {
     local sets=() k
     for k in "${!var[@]}"; do sets+=(--set "$k=${var[$k]}"); done
     EEPA_DEM=$dem "${EEPA_VALIDATE:-$repo/target/release/eepa-validate}" consolidation --scale paper --engines dem \
-        --twins "$twins" --cores 1 --resume --repo "$repo" --out "$work/$name" "${sets[@]}" > "$work/$name.log" 2>&1
+        --twins "$twins" --cores 1 --resume --repo "$root" --decks "$repo/inputs/consolidation" --out "$work/$name" "${sets[@]}" > "$work/$name.log" 2>&1
 }
 
 collect_one() {
@@ -84,7 +90,7 @@ run | collect)
     if [ "$cmd" = run ]; then
         export -f run_one candidates
         export repo
-        printf '%s\n' "${names[@]}" | xargs -P 2 -I{} bash -c 'run_one "$0" "$1" && echo "done {}" || echo "FAILED {} (see $0/{}.log)"' "$work" {}
+        printf '%s\n' "${names[@]}" | xargs -P 2 -I{} bash -c 'run_one "$0" "$1" && echo "done {}" || { echo "FAILED {} (see $0/{}.log)"; exit 1; }' "$work" {}
     else
         for n in "${names[@]}"; do collect_one "$work" "$n"; done
     fi
