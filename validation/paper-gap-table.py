@@ -83,13 +83,12 @@ def load(label, spec):
     # Every pipeline of a report starts from its one fill. The packing is not committed; its
     # numbers are, in fill-state.csv (written here).
     cache = folder / "fill-state.csv"
-    if True:
-        if (folder / "runs/fill/packing.data").exists():
-            c, fill_density, mass = fill_state(folder / "runs/fill/packing.data")
-            cache.write_text(f"coordination,fill_density_kgm3,mass_kg\n{c:.4f},{fill_density:.2f},{mass:.9e}\n")
-        elif cache.exists():
-            row = rows(cache)[0]
-            c, fill_density, mass = float(row["coordination"]), float(row["fill_density_kgm3"]), float(row["mass_kg"])
+    if (folder / "runs/fill/packing.data").exists():
+        c, fill_density, mass = fill_state(folder / "runs/fill/packing.data")
+        cache.write_text(f"coordination,fill_density_kgm3,mass_kg\n{c:.4f},{fill_density:.2f},{mass:.9e}\n")
+    elif cache.exists():
+        row = rows(cache)[0]
+        c, fill_density, mass = float(row["coordination"]), float(row["fill_density_kgm3"]), float(row["mass_kg"])
     # Bulk density at the end of unloading (where the compression starts): the mass over the
     # mould's area times the platen height then (kept in curves/SOURCE/unloaded.csv).
     rebound = folder / "curves" / source / "unloaded.csv"

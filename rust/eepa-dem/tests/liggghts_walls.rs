@@ -8,16 +8,6 @@ mod common;
 
 use common::*;
 
-const HERTZ: &str = "\
-fix m1 all property/global youngsModulus peratomtype 5e7 6e7
-fix m2 all property/global poissonsRatio peratomtype 0.3 0.25
-fix m3 all property/global coefficientRestitution peratomtypepair 2 0.6 0.5 0.5 0.4
-fix m4 all property/global coefficientFriction peratomtypepair 2 0.5 0.4 0.4 0.3
-fix m5 all property/global coefficientRollingFriction peratomtypepair 2 0.2 0.1 0.1 0.05
-pair_style gran model hertz tangential history rolling_friction cdt
-pair_coeff * *
-";
-
 fn primitive_deck(wall: &str, atoms: &str, steps: u32, file: &str) -> String {
     format!(
         "{head}{HERTZ}fix wall all wall/gran model hertz tangential history rolling_friction cdt primitive type 2 {wall}\n\

@@ -9,6 +9,18 @@ use std::process::Command;
 
 pub const INSTALL: &str = "install with: apt-get install -y --no-install-recommends liggghts libliggghts-dev libopenmpi-dev";
 
+/// Two atom types (spheres 1, walls 2) under LIGGGHTS' Hertz law with `cdt` rolling friction:
+/// the materials of the comparison decks.
+pub const HERTZ: &str = "\
+fix m1 all property/global youngsModulus peratomtype 5e7 6e7
+fix m2 all property/global poissonsRatio peratomtype 0.3 0.25
+fix m3 all property/global coefficientRestitution peratomtypepair 2 0.6 0.5 0.5 0.4
+fix m4 all property/global coefficientFriction peratomtypepair 2 0.5 0.4 0.4 0.3
+fix m5 all property/global coefficientRollingFriction peratomtypepair 2 0.2 0.1 0.1 0.05
+pair_style gran model hertz tangential history rolling_friction cdt
+pair_coeff * *
+";
+
 /// The columns every comparison dump writes, at full precision.
 pub const DUMP_COLUMNS: &str = "id x y z vx vy vz fx fy fz omegax omegay omegaz tqx tqy tqz";
 
