@@ -5,11 +5,14 @@
 //! would show as a burst of kinetic energy (every contact back on the virgin branch) and a
 //! packing that rearranges.
 
+mod common;
+
 use std::fs;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
-const INSTALL: &str = "apt-get install -y --no-install-recommends liggghts libliggghts-dev libopenmpi-dev openmpi-bin";
+use common::{launcher, read_log, INSTALL};
+
 
 const SETUP: &str = "atom_style granular
 atom_modify map array
@@ -46,10 +49,6 @@ fix integr all nve/sphere
 
 const RECORD: &str = "fix rec all print 100 \"$(step) $(ke) $(xcm(all,z))\" file FILE screen no title none\n";
 
-fn launcher() -> PathBuf {
-    PathBuf::from(env!("CARGO_BIN_EXE_liggghts-eepa"))
-}
-
 fn run(dir: &Path, name: &str, deck: &str) {
     fs::write(dir.join(name), deck).unwrap();
     let output = Command::new(launcher())
@@ -57,7 +56,7 @@ fn run(dir: &Path, name: &str, deck: &str) {
         .args(["-in", name, "-log", &format!("{name}.log"), "-screen", "/dev/null"])
         .output()
         .unwrap_or_else(|e| panic!("cannot start the launcher ({e}); LIGGGHTS needs: {INSTALL}"));
-    let log = fs::read_to_string(dir.join(format!("{name}.log"))).unwrap_or_default();
+    let log = read_log(&dir.join(format!("{name}.log")));
     assert!(output.status.success(), "{name} failed:\n{}", &log[log.len().saturating_sub(3000)..]);
 }
 

@@ -11,24 +11,21 @@
 //! These tests need Debian's LIGGGHTS and OpenMPI; without them the crate does not build
 //! (build.rs stops with the apt command) and `mpirun`-based tests fail with it.
 
+mod common;
+
 use std::fmt::Write as _;
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 use assert_cmd::assert::OutputAssertExt;
+use common::{launcher, INSTALL};
 use eepa_law::{normal_force, with_shape, NormalParams};
-
-const INSTALL: &str = "apt-get install -y --no-install-recommends liggghts libliggghts-dev libopenmpi-dev openmpi-bin";
 
 /// Sphere radius, m; both spheres have it (the deck's overlap formula assumes it).
 const RADIUS: f64 = 1e-3;
 /// Sphere density, kg/m^3.
 const DENSITY: f64 = 2500.0;
-
-fn launcher() -> PathBuf {
-    PathBuf::from(env!("CARGO_BIN_EXE_liggghts-eepa"))
-}
 
 /// The plugin the launcher loads (see its `plugin_path`): cargo leaves it in `deps/` when it
 /// builds it for the tests.

@@ -4,11 +4,13 @@
 //! arm R). LIGGGHTS' own `cdt` on the same wall (μr kn δ R*, R* = R at a wall, kn δ = m g at
 //! rest) must give the same deceleration: both are checked.
 
+mod common;
+
 use std::fs;
-use std::path::PathBuf;
 use std::process::Command;
 
-const INSTALL: &str = "apt-get install -y --no-install-recommends liggghts libliggghts-dev libopenmpi-dev openmpi-bin";
+use common::{launcher, read_log, INSTALL};
+
 const RADIUS: f64 = 1e-3;
 const ROLLING_FRICTION: f64 = 0.5;
 const GRAVITY: f64 = 9.81;
@@ -55,13 +57,12 @@ run 1000
 fn spin_down(rolling: &str) -> Vec<f64> {
     let dir = tempfile::tempdir().unwrap();
     fs::write(dir.path().join("deck.in"), deck(rolling)).unwrap();
-    let launcher = PathBuf::from(env!("CARGO_BIN_EXE_liggghts-eepa"));
-    let output = Command::new(&launcher)
+    let output = Command::new(launcher())
         .current_dir(dir.path())
         .args(["-in", "deck.in", "-log", "log.liggghts", "-screen", "/dev/null"])
         .output()
-        .unwrap_or_else(|e| panic!("cannot start {} ({e}); LIGGGHTS needs: {INSTALL}", launcher.display()));
-    let log = fs::read_to_string(dir.path().join("log.liggghts")).unwrap_or_default();
+        .unwrap_or_else(|e| panic!("cannot start {} ({e}); LIGGGHTS needs: {INSTALL}", launcher().display()));
+    let log = read_log(&dir.path().join("log.liggghts"));
     assert!(output.status.success(), "LIGGGHTS failed:\n{log}\n{}", String::from_utf8_lossy(&output.stderr));
     let text = fs::read_to_string(dir.path().join("spin.txt")).unwrap();
     let mut omegas = Vec::new();

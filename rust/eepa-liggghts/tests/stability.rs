@@ -14,12 +14,15 @@
 //!
 //! These tests need Debian's LIGGGHTS; without it they fail with the install command.
 
+mod common;
+
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-const INSTALL: &str = "scripts/install-deps (or: apt-get install -y --no-install-recommends liggghts libliggghts-dev libopenmpi-dev openmpi-bin)";
+use common::{launcher, read_log, INSTALL};
+
 
 const R: f64 = 5e-4;
 const RHO: f64 = 4350.0;
@@ -31,10 +34,6 @@ fn mass() -> f64 {
 
 fn wall_estimate() -> f64 {
     2.0 * (mass() / K).sqrt()
-}
-
-fn launcher() -> PathBuf {
-    PathBuf::from(env!("CARGO_BIN_EXE_liggghts-eepa"))
 }
 
 fn decks() -> PathBuf {
@@ -131,7 +130,7 @@ fn eepa_in_liggghts_above_the_stable_step_is_stopped_and_reported() {
         for part in ["eepa (model eepa): unstable run at step", "atom 1 with a wall", "the limit is", "1.1 x this contact's stable estimate", "reduce the time step"] {
             assert!(line.contains(part), "{deck}: '{line}' lacks '{part}'");
         }
-        let log = fs::read_to_string(dir.path().join("log.liggghts")).unwrap();
+        let log = read_log(&dir.path().join("log.liggghts"));
         assert!(log.contains("unstable run at step"), "{deck}: the log lacks the message");
         let dump = fs::read_to_string(dir.path().join("dump.txt")).unwrap_or_default().to_lowercase();
         assert!(!dump.contains("nan") && !dump.contains("inf"), "{deck}: non-finite values in the dump");
@@ -198,7 +197,7 @@ fn edinburgh_hangs_for_unloading_ratio_below_one_where_eepa_refuses_it() {
     let dir = deck_dir();
     let status = liggghts_within(dir.path(), "in.edinburgh-impact", &[("ratio", "0.5".into())], limit);
     assert!(status.is_none(), "edinburgh ratio 0.5 was expected to hang (finding), but it ended: {status:?}");
-    let log = fs::read_to_string(dir.path().join("log.liggghts")).unwrap();
+    let log = read_log(&dir.path().join("log.liggghts"));
     let last = last_thermo_step(&log).expect("thermo lines before the hang");
     assert!((100..400).contains(&last), "edinburgh stopped advancing at step {last}, expected at the first contact (~200)");
     println!("edinburgh ratio 0.5: hung at the first contact, last thermo step {last}, killed after {limit:?}");

@@ -110,10 +110,6 @@ pub struct Analysis {
     pub window: usize,
 }
 
-fn read_log(path: &Path) -> String {
-    std::fs::read_to_string(path).unwrap_or_default()
-}
-
 /// Reads and analyses one pipeline's outputs. A missing or unusable unconfined run is kept as
 /// an error in its level; a missing consolidation is an error of the whole pipeline.
 pub fn analyse(label: &str, dirs: &PipelineDirs, window: usize) -> Result<Analysis> {
@@ -121,7 +117,7 @@ pub fn analyse(label: &str, dirs: &PipelineDirs, window: usize) -> Result<Analys
     let records = records::read_consolidation(&consolidation_path)?;
     let confined = ConfinedCurve::new(&records)
         .with_context(|| format!("{}", consolidation_path.display()))?;
-    let consolidate_log = read_log(&dirs.consolidate.join("log.consolidate"));
+    let consolidate_log = records::read_log(&dirs.consolidate.join("log.consolidate"));
     let mut banners = records::engine_banners(&consolidate_log);
     let levels_reached = records::parse_levels_reached(&consolidate_log);
     let levels = LEVELS_KPA
@@ -134,7 +130,7 @@ pub fn analyse(label: &str, dirs: &PipelineDirs, window: usize) -> Result<Analys
                 .cloned()
                 .unwrap_or_else(|| dirs.consolidate.clone());
             let curve_path = unconfined_dir.join(format!("unconfined_{level}.txt"));
-            let log = read_log(&unconfined_dir.join(format!("log.unconfined_{level}")));
+            let log = records::read_log(&unconfined_dir.join(format!("log.unconfined_{level}")));
             for b in records::engine_banners(&log) {
                 if !banners.contains(&b) {
                     banners.push(b);

@@ -342,7 +342,7 @@ pub fn execute(config: Config) -> Result<Outcome> {
         fill.spheres = p.spheres.len();
         fill.top_m = Some(p.top_m());
     }
-    let fill_log = std::fs::read_to_string(fill_dir.join("log.fill")).unwrap_or_default();
+    let fill_log = records::read_log(&fill_dir.join("log.fill"));
     fill.end = records::parse_fill_end(&fill_log);
     fill.banners = records::engine_banners(&fill_log);
 

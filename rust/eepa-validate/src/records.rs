@@ -20,6 +20,14 @@ pub enum RecordError {
     },
 }
 
+/// The text of a log (or any file an engine writes), or nothing when it cannot be read (a
+/// stage that never started). Bytes that are not UTF-8 are replaced, not fatal: Debian's
+/// LIGGGHTS 3.8 follows one `ERROR:` line in ten (seeded by the clock) with a "Tip of the
+/// day" printed from freed memory, and the error line before it must still be found.
+pub fn read_log(path: &Path) -> String {
+    String::from_utf8_lossy(&std::fs::read(path).unwrap_or_default()).into_owned()
+}
+
 fn read_text(path: &Path) -> Result<String, RecordError> {
     std::fs::read_to_string(path).map_err(|source| RecordError::Io {
         path: path.to_path_buf(),
@@ -352,6 +360,19 @@ pub fn thermo_atoms(log: &str) -> Vec<(f64, f64)> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_log_with_bytes_that_are_not_utf8_keeps_its_error_line() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("log.fill");
+        let mut bytes = b"run 5000\nERROR: Lost atoms (verlet.cpp:42)\n ".to_vec();
+        bytes.extend_from_slice(&[0xa8, 0x2f, 0x17, 0x5d, 0x05, 0xff]);
+        bytes.extend_from_slice(b" (verlet.cpp:42)\n");
+        std::fs::write(&path, bytes).unwrap();
+        let text = read_log(&path);
+        assert_eq!(crate::study::first_error_line(&text).as_deref(), Some("ERROR: Lost atoms (verlet.cpp:42)"));
+        assert_eq!(read_log(&dir.path().join("absent")), "");
+    }
 
     #[test]
     fn print_table_drops_a_half_written_last_line() {

@@ -20,9 +20,6 @@ use crate::curves::LEVELS_KPA;
 use crate::records;
 use crate::runner::{read_record, RunRecord};
 
-fn read(path: &Path) -> String {
-    std::fs::read_to_string(path).unwrap_or_default()
-}
 
 /// Whether the fill in `dir` finished (made before the record existed: its packing reads).
 pub fn fill_complete(dir: &Path) -> bool {
@@ -37,7 +34,7 @@ pub fn consolidation_complete(dir: &Path) -> bool {
     if read_record(dir).is_some() {
         return true;
     }
-    let reached = records::parse_levels_reached(&read(&dir.join("log.consolidate")));
+    let reached = records::parse_levels_reached(&records::read_log(&dir.join("log.consolidate")));
     dir.join("consolidation.txt").is_file()
         && LEVELS_KPA.iter().all(|&level| {
             reached.iter().any(|r| r.level_kpa == level)
@@ -61,7 +58,7 @@ pub fn unconfined_complete(dir: &Path, level: u32) -> bool {
     }
     dir.join(format!("unconfined_{level}.txt")).is_file()
         && unconfined_logs(dir, level).iter().any(|log| {
-            records::parse_unconfined_peak(&read(log)).is_some_and(|p| p.level_kpa == level)
+            records::parse_unconfined_peak(&records::read_log(log)).is_some_and(|p| p.level_kpa == level)
         })
 }
 

@@ -45,7 +45,9 @@ pub fn run_liggghts(dir: &Path, deck: &str) {
         .current_dir(dir)
         .output()
         .expect("run liggghts");
-    let log = std::fs::read_to_string(dir.join("log.liggghts")).unwrap_or_default();
+    // Lossy: Debian's LIGGGHTS 3.8 follows one error in ten with a "Tip of the day" printed
+    // from freed memory (bytes that are not UTF-8), and the error line must still show.
+    let log = String::from_utf8_lossy(&std::fs::read(dir.join("log.liggghts")).unwrap_or_default()).into_owned();
     assert!(out.status.success() && !log.contains("ERROR"), "LIGGGHTS failed:\n{log}\n{}", String::from_utf8_lossy(&out.stderr));
 }
 

@@ -7,7 +7,7 @@ use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-pub const INSTALL: &str = "apt-get install -y --no-install-recommends liggghts libliggghts-dev libopenmpi-dev openmpi-bin";
+pub const INSTALL: &str = "scripts/install-deps (or: apt-get install -y --no-install-recommends liggghts libliggghts-dev libopenmpi-dev openmpi-bin)";
 
 pub fn launcher() -> PathBuf {
     PathBuf::from(env!("CARGO_BIN_EXE_liggghts-eepa"))
@@ -31,8 +31,16 @@ pub fn liggghts(dir: &Path, deck: &str, ranks: u32) -> Output {
     out
 }
 
+/// `dir/log.liggghts`, with bytes that are not UTF-8 replaced: Debian's LIGGGHTS 3.8 follows
+/// one `ERROR:` line in ten (seeded by the clock) with a "Tip of the day" printed from freed
+/// memory, and a strict read would lose the error line a test looks for.
 pub fn log_of(dir: &Path) -> String {
-    fs::read_to_string(dir.join("log.liggghts")).unwrap_or_default()
+    read_log(&dir.join("log.liggghts"))
+}
+
+/// A log's text (nothing if absent), with bytes that are not UTF-8 replaced (see [`log_of`]).
+pub fn read_log(path: &Path) -> String {
+    String::from_utf8_lossy(&fs::read(path).unwrap_or_default()).into_owned()
 }
 
 /// Runs `deck` in eepa-dem (in this process: the code of the `eepa-dem` binary), in `dir`

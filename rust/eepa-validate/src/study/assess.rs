@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use crate::curves::LEVELS_KPA;
 use crate::packing::Packing;
-use crate::records::thermo_atoms;
+use crate::records::{read_log, thermo_atoms};
 use crate::study::stages::StageRecord;
 
 /// How a point ended.
@@ -76,11 +76,6 @@ pub fn first_error_line(text: &str) -> Option<String> {
         .map(|l| l.chars().take(300).collect())
 }
 
-/// The text of a file, or nothing when it cannot be read (a stage that never started).
-pub fn read_or_empty(path: &Path) -> String {
-    std::fs::read_to_string(path).unwrap_or_default()
-}
-
 /// The folder and log of a stage.
 fn stage_files(point: &Path, stage: &str) -> (PathBuf, String) {
     match stage.strip_prefix("unconfined ").and_then(|s| s.strip_suffix(" kPa")) {
@@ -94,7 +89,7 @@ fn stage_files(point: &Path, stage: &str) -> (PathBuf, String) {
 
 /// Where a failed consolidation got to: the last record's time and stress.
 fn consolidation_reach(point: &Path) -> Option<String> {
-    let text = read_or_empty(&point.join("consolidate").join("consolidation.txt"));
+    let text = read_log(&point.join("consolidate").join("consolidation.txt"));
     let last = text
         .lines()
         .rev()
@@ -124,7 +119,7 @@ pub fn assess(point: &Path, stages: &[StageRecord], spheres: usize, dt_s: f64) -
     }
     for s in stages {
         let (dir, log_name) = stage_files(point, &s.stage);
-        let log = read_or_empty(&dir.join(&log_name));
+        let log = read_log(&dir.join(&log_name));
         let where_ = if s.stage == "consolidate" {
             consolidation_reach(point)
                 .map(|r| format!(" ({r})"))
@@ -149,7 +144,7 @@ pub fn assess(point: &Path, stages: &[StageRecord], spheres: usize, dt_s: f64) -
             };
         }
         if !s.ok() {
-            let stderr = read_or_empty(&dir.join("stderr.txt"));
+            let stderr = read_log(&dir.join("stderr.txt"));
             let message = first_error_line(&log)
                 .or_else(|| first_error_line(&stderr))
                 .or_else(|| stderr.lines().rev().find(|l| !l.trim().is_empty()).map(str::to_owned))
@@ -189,7 +184,7 @@ pub fn fill_loss(log: &str) -> Option<(f64, f64, f64)> {
 
 /// Judges a fill-only point from its record and log.
 pub fn assess_fill(dir: &Path, record: &StageRecord, dt_s: f64, spheres: usize) -> Status {
-    let log = read_or_empty(&dir.join("log.fill"));
+    let log = read_log(&dir.join("log.fill"));
     if let Some((step, atoms, most)) = fill_loss(&log) {
         return Status::Unstable {
             stage: "fill".into(),
@@ -198,7 +193,7 @@ pub fn assess_fill(dir: &Path, record: &StageRecord, dt_s: f64, spheres: usize) 
     }
     if !record.ok() {
         let message = first_error_line(&log)
-            .or_else(|| first_error_line(&read_or_empty(&dir.join("stderr.txt"))))
+            .or_else(|| first_error_line(&read_log(&dir.join("stderr.txt"))))
             .unwrap_or_default();
         return Status::Unstable { stage: "fill".into(), how: format!("exit {}: {message}", record.exit) };
     }

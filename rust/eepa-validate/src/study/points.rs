@@ -6,7 +6,8 @@ use std::path::{Path, PathBuf};
 use crate::analysis::{analyse, Analysis, PipelineDirs};
 use crate::engines::EngineKind;
 use crate::packing::Packing;
-use crate::study::assess::{assess, assess_fill, read_or_empty, timestep_warning, Status};
+use crate::records::read_log;
+use crate::study::assess::{assess, assess_fill, timestep_warning, Status};
 use crate::study::errors::Errors;
 use crate::study::stages::{read_stages, StageRecord};
 use crate::study::variants::{dt_us, sort_dedup, Knob, Variant, PAPER};
@@ -117,7 +118,7 @@ pub fn collect(
                     stages,
                     analysis,
                     errors: None,
-                    timestep_warning: timestep_warning(&read_or_empty(&dir.join("consolidate").join("log.consolidate"))),
+                    timestep_warning: timestep_warning(&read_log(&dir.join("consolidate").join("log.consolidate"))),
                 });
             }
         }

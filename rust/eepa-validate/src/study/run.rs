@@ -11,9 +11,9 @@ use anyhow::{bail, Context, Result};
 
 use crate::engines::{Engine, EngineKind, Model};
 use crate::packing::Packing;
+use crate::records::read_log;
 use crate::runner::Limits;
 use crate::scale::Scale;
-use crate::study::assess::read_or_empty;
 use crate::study::points::{collect, collect_fills, FillPoint, PointResult};
 use crate::study::stages::{read_stages, write_stages};
 use crate::study::sweep::{deck_vars, progress, run_fill_sweep, run_stage, run_sweep, RunContext, StageRun, Sweep};
@@ -42,7 +42,7 @@ pub struct StudyOutcome {
 fn check_hooks(decks: &Path, model: Model, variants: &[Variant]) -> Result<()> {
     let mut text = String::new();
     for f in ["setup.in", &format!("materials-{}.in", model.name()), "in.consolidate", "in.unconfined"] {
-        text.push_str(&read_or_empty(&decks.join(f)));
+        text.push_str(&read_log(&decks.join(f)));
     }
     for v in variants {
         for (name, _) in &v.vars {
