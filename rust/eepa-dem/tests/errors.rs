@@ -158,3 +158,41 @@ fn bad_command_line_exits_with_2() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("-bogus"));
 }
+
+#[test]
+fn hooke_hysteresis_and_cohesion_errors_name_the_line_and_what_is_wrong() {
+    let materials = "fix m1 all property/global youngsModulus peratomtype 5e6\n\
+        fix m2 all property/global poissonsRatio peratomtype 0.45\n\
+        fix m3 all property/global coefficientRestitution peratomtypepair 1 0.9\n\
+        fix m4 all property/global coefficientFriction peratomtypepair 1 0.05\n";
+    let run = "create_atoms 1 single 0 0 0 units box\nrun 1\n";
+    fails_with(&format!("{HEAD}pair_style gran model hertz tangential history cohesion easo/capillary/viscous\n"), &["in.deck:12: pair_style:", "cohesion model 'easo/capillary/viscous' is not supported (supported: sjkr, sjkr2, off)"]);
+    fails_with(&format!("{HEAD}pair_style gran model hertz tangential history cohesion sjkr tangential_reduce on\n"), &["in.deck:12: pair_style:", "'tangential_reduce on' is not supported"]);
+    fails_with(&format!("{HEAD}pair_style gran model hertz tangential history tangential_reduce off\n"), &["in.deck:12: pair_style:", "setting 'tangential_reduce' is not supported by model hertz"]);
+    fails_with(&format!("{HEAD}pair_style gran model hooke tangential history viscous on\n"), &["in.deck:12: pair_style:", "'viscous on'"]);
+    fails_with(
+        &format!("{HEAD}pair_style gran model eepa tangential history cohesion sjkr\n"),
+        &["in.deck:12: pair_style:", "cohesion sjkr is not available with model eepa or rolling_friction edem", "cohesion off only"],
+    );
+    fails_with(&format!("{HEAD}pair_style gran model hertz tangential history cohesion sjkr2 rolling_friction edem\n"), &["in.deck:12: pair_style:", "cohesion sjkr2 is not available"]);
+    // Properties are read when the run sets up (line 19 here).
+    fails_with(&format!("{HEAD}{materials}pair_style gran model hooke tangential history\npair_coeff * *\n{run}"), &["in.deck:19: run:", "property 'characteristicVelocity'"]);
+    fails_with(
+        &format!("{HEAD}{materials}fix m5 all property/global characteristicVelocity scalar 0.001\npair_style gran model hooke tangential history\npair_coeff * *\n{run}"),
+        &["in.deck:20: run:", "characteristicVelocity >= 1e-2 required for SI units, got 0.001"],
+    );
+    fails_with(
+        &format!("{HEAD}{materials}fix m5 all property/global characteristicVelocity scalar 2\npair_style gran model hertz tangential history cohesion sjkr2\npair_coeff * *\n{run}"),
+        &["in.deck:20: run:", "cohesion model", "property 'cohesionEnergyDensity'"],
+    );
+    fails_with(
+        &format!(
+            "{HEAD}{materials}fix m5 all property/global characteristicVelocity scalar 2\n\
+             fix m6 all property/global coefficientMaxElasticStiffness peratomtypepair 1 0.5\n\
+             fix m7 all property/global coefficientAdhesionStiffness peratomtypepair 1 0.2\n\
+             fix m8 all property/global coefficientPlasticityDepth peratomtypepair 1 0.05\n\
+             pair_style gran model hooke/hysteresis tangential history\npair_coeff * *\n{run}"
+        ),
+        &["in.deck:23: run:", "model hooke/hysteresis", "coefficientMaxElasticStiffness (k2max/kn) must be > 1, got 0.5"],
+    );
+}

@@ -16,6 +16,8 @@ pub struct Kinematics {
     pub en: Vec3,
     /// δ = Ri + Rj − r (particle pair) or Ri − r (wall), m.
     pub overlap: f64,
+    /// r, m: the centres' distance (pair) or the centre's from the wall's contact point.
+    pub distance: f64,
     /// (vi − vj)·en, m/s, negative while approaching.
     pub normal_velocity: f64,
     /// Relative tangential velocity at the contact point, m/s.
@@ -62,7 +64,7 @@ pub fn pair_kinematics(b: &Bodies) -> Option<Kinematics> {
         (lever_i * b.omega_i[1] + lever_j * b.omega_j[1]) * rinv,
         (lever_i * b.omega_i[2] + lever_j * b.omega_j[2]) * rinv,
     ];
-    Some(finish_kinematics(b, en, overlap, wr, lever_i, lever_j))
+    Some(finish_kinematics(b, en, overlap, r, wr, lever_i, lever_j))
 }
 
 /// Kinematics of a sphere touching a wall, as `fix wall/gran` sets them up: `delta` is the
@@ -83,11 +85,11 @@ pub fn wall_kinematics(delta: Vec3, wall_overlap: f64, radius: f64, velocity: Ve
     let wr = [lever * omega[0] * rinv, lever * omega[1] * rinv, lever * omega[2] * rinv];
     let [dx, dy, dz] = delta;
     let vtr = [vt[0] - (dz * wr[1] - dy * wr[2]), vt[1] - (dx * wr[2] - dz * wr[0]), vt[2] - (dy * wr[0] - dx * wr[1])];
-    Kinematics { en, overlap, normal_velocity: vn, tangential_velocity: vtr, lever_i: lever, lever_j: 0.0, contact_spin: wr }
+    Kinematics { en, overlap, distance: r, normal_velocity: vn, tangential_velocity: vtr, lever_i: lever, lever_j: 0.0, contact_spin: wr }
 }
 
 #[inline(always)]
-fn finish_kinematics(b: &Bodies, en: Vec3, overlap: f64, wr: Vec3, lever_i: f64, lever_j: f64) -> Kinematics {
+fn finish_kinematics(b: &Bodies, en: Vec3, overlap: f64, distance: f64, wr: Vec3, lever_i: f64, lever_j: f64) -> Kinematics {
     let vr = [
         b.velocity_i[0] - b.velocity_j[0],
         b.velocity_i[1] - b.velocity_j[1],
@@ -102,7 +104,7 @@ fn finish_kinematics(b: &Bodies, en: Vec3, overlap: f64, wr: Vec3, lever_i: f64,
         vt[1] - (dx * wr[2] - dz * wr[0]),
         vt[2] - (dy * wr[0] - dx * wr[1]),
     ];
-    Kinematics { en, overlap, normal_velocity: vn, tangential_velocity: vtr, lever_i, lever_j, contact_spin: wr }
+    Kinematics { en, overlap, distance, normal_velocity: vn, tangential_velocity: vtr, lever_i, lever_j, contact_spin: wr }
 }
 
 /// Forces and torques of one contact.
@@ -137,14 +139,20 @@ impl ContactForces {
     };
 }
 
-/// Assemble LIGGGHTS-style: F_i = Fn en + Ft; τ_i = −lever_i (en × Ft) + rolling_i;
+/// Assemble LIGGGHTS-style: F_i = Fn en [+ Fcoh en] + Ft, each term added in turn as
+/// LIGGGHTS' sub-models add theirs; τ_i = −lever_i (en × Ft) + rolling_i;
 /// τ_j = −lever_j (en × Ft) + rolling_j.
 #[inline(always)]
-fn assemble(kin: &Kinematics, normal: &NormalContact, tangential: Tangential, rolling: RollingTorque) -> ContactForces {
+fn assemble(kin: &Kinematics, normal: &NormalContact, cohesion: Option<f64>, tangential: Tangential, rolling: RollingTorque) -> ContactForces {
     let en = kin.en;
     let ft = tangential.force;
     let tor = cross(en, ft);
-    let force_i = [normal.force * en[0] + ft[0], normal.force * en[1] + ft[1], normal.force * en[2] + ft[2]];
+    let fn_en = [normal.force * en[0], normal.force * en[1], normal.force * en[2]];
+    let fn_en = match cohesion {
+        Some(c) => [fn_en[0] + c * en[0], fn_en[1] + c * en[1], fn_en[2] + c * en[2]],
+        None => fn_en,
+    };
+    let force_i = [fn_en[0] + ft[0], fn_en[1] + ft[1], fn_en[2] + ft[2]];
     let torque_i = [
         -kin.lever_i * tor[0] + rolling.torque_i[0],
         -kin.lever_i * tor[1] + rolling.torque_i[1],
@@ -166,6 +174,51 @@ fn assemble(kin: &Kinematics, normal: &NormalContact, tangential: Tangential, ro
     }
 }
 
+/// LIGGGHTS' cohesion models (cohesion_model_sjkr.h, cohesion_model_sjkr2.h): a normal
+/// attraction −k A added after the normal force, with k = `cohesionEnergyDensity` (J/m³)
+/// and A the contact's area. It does not enter the friction limit (LIGGGHTS'
+/// `tangential_reduce off`, its default).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Cohesion {
+    Off,
+    /// `sjkr`: A = the area of the lens two spheres cut (pair), π (R² − r²) at a wall.
+    Sjkr { energy_density: f64 },
+    /// `sjkr2`: A = 2π R* δ with R* = 2 Ri Rj / (Ri + Rj) (pair), 2π R δ at a wall.
+    Sjkr2 { energy_density: f64 },
+}
+
+impl Cohesion {
+    /// The cohesive normal force (N, negative: attraction) of spheres of radii `ri`, `rj`
+    /// whose centres are `r` apart, in LIGGGHTS' order of operations.
+    #[inline(always)]
+    pub fn pair_force(self, r: f64, ri: f64, rj: f64) -> Option<f64> {
+        use std::f64::consts::PI;
+        match self {
+            Cohesion::Off => None,
+            Cohesion::Sjkr { energy_density } => {
+                let area = -PI / 4.0 * ((r - ri - rj) * (r + ri - rj) * (r - ri + rj) * (r + ri + rj)) / (r * r);
+                Some(-energy_density * area)
+            }
+            Cohesion::Sjkr2 { energy_density } => {
+                let area = PI * 2.0 * (2.0 * ri * rj / (ri + rj)) * (ri + rj - r);
+                Some(-energy_density * area)
+            }
+        }
+    }
+
+    /// The cohesive normal force of a sphere of radius `ri` whose centre is `r` from a wall
+    /// (area ratio 1, as the walls here have).
+    #[inline(always)]
+    pub fn wall_force(self, r: f64, ri: f64) -> Option<f64> {
+        use std::f64::consts::PI;
+        match self {
+            Cohesion::Off => None,
+            Cohesion::Sjkr { energy_density } => Some(-energy_density * ((ri * ri - r * r) * PI)),
+            Cohesion::Sjkr2 { energy_density } => Some(-energy_density * (PI * 2.0 * ri * (ri - r))),
+        }
+    }
+}
+
 /// The tangential and rolling models on top of a normal model, as configured for one type
 /// pair. Engines that fix the models for a whole run hand in a `SubModels` whose model
 /// fields are constants, so that the matches below fold to one arm at compile time.
@@ -173,6 +226,7 @@ fn assemble(kin: &Kinematics, normal: &NormalContact, tangential: Tangential, ro
 pub struct SubModels {
     pub tangential: TangentialModel,
     pub rolling: RollingModel,
+    pub cohesion: Cohesion,
     /// μ, the sliding friction coefficient (`coefficientFriction`).
     pub friction: f64,
     /// μr, the rolling friction coefficient (`coefficientRollingFriction`).
@@ -226,7 +280,8 @@ pub fn finish_pair(
     };
     let spring = &mut history[sub.tangential.history().len()..];
     let rolling = sub.rolling.torque(&input, sub.rolling_friction, spring, update);
-    assemble(kin, normal, tangential, rolling)
+    let cohesion = sub.cohesion.pair_force(kin.distance, b.radius_i, b.radius_j);
+    assemble(kin, normal, cohesion, tangential, rolling)
 }
 
 /// The tangential force and rolling torque of a sphere (radius `radius`, spin `omega`) at a
@@ -261,7 +316,8 @@ pub fn finish_wall(
     };
     let spring = &mut history[sub.tangential.history().len()..];
     let rolling = sub.rolling.torque(&input, sub.rolling_friction, spring, update);
-    let mut forces = assemble(kin, normal, tangential, rolling);
+    let cohesion = sub.cohesion.wall_force(kin.distance, radius);
+    let mut forces = assemble(kin, normal, cohesion, tangential, rolling);
     forces.torque_j = [0.0; 3];
     forces
 }
@@ -283,7 +339,7 @@ pub fn pair<N: NormalModel>(
     update: bool,
 ) -> ContactForces {
     let (normal_history, rest) = history.split_at_mut(N::HISTORY.len());
-    let normal = model.normal(kin.overlap, kin.normal_velocity, constants, normal_history);
+    let normal = model.normal(kin.overlap, kin.normal_velocity, constants, normal_history, update);
     finish_pair(sub, &normal, kin, bodies, constants[2], dt, rest, update)
 }
 
@@ -305,7 +361,7 @@ pub fn wall<N: NormalModel>(
 ) -> ContactForces {
     let constants = model.pair_constants(mass, radius);
     let (normal_history, rest) = history.split_at_mut(N::HISTORY.len());
-    let normal = model.normal(kin.overlap, kin.normal_velocity, &constants, normal_history);
+    let normal = model.normal(kin.overlap, kin.normal_velocity, &constants, normal_history, update);
     finish_wall(sub, &normal, kin, radius, omega, dt, rest, update)
 }
 
@@ -336,6 +392,25 @@ kinds!(RollingKind, RollingModel, RollingOff => Off, RollingCdt => Cdt, RollingE
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn sjkr_pulls_with_the_lens_area_and_sjkr2_with_two_pi_r_delta() {
+        use std::f64::consts::PI;
+        let (ri, rj, r) = (5e-4, 6e-4, 1.05e-3);
+        // The circle where the spheres' surfaces cut: a² = ((Ri+Rj)² − r²)(r² − (Ri−Rj)²) / 4r².
+        let a2 = ((ri + rj) * (ri + rj) - r * r) * (r * r - (ri - rj) * (ri - rj)) / (4.0 * r * r);
+        let k = 3e5;
+        let f = Cohesion::Sjkr { energy_density: k }.pair_force(r, ri, rj).unwrap();
+        assert!((f + k * PI * a2).abs() < 1e-12 * k * PI * a2);
+        let f2 = Cohesion::Sjkr2 { energy_density: k }.pair_force(r, ri, rj).unwrap();
+        let expected = k * 2.0 * PI * (2.0 * ri * rj / (ri + rj)) * (ri + rj - r);
+        assert!((f2 + expected).abs() < 1e-12 * expected);
+        // At a wall: the cut circle π (R² − r²), and 2π R δ.
+        let w = Cohesion::Sjkr { energy_density: k }.wall_force(4.9e-4, ri).unwrap();
+        let expected = k * PI * (ri * ri - 4.9e-4 * 4.9e-4);
+        assert!((w + expected).abs() < 1e-12 * expected);
+        assert_eq!(Cohesion::Off.pair_force(r, ri, rj), None);
+    }
 
     #[test]
     fn wall_kinematics_of_a_resting_sphere() {

@@ -40,7 +40,7 @@ pub mod tangential;
 pub mod timestep;
 pub mod vector;
 
-pub use contact::{pair_kinematics, wall_kinematics, Bodies, ContactForces, Kinematics, SubModels};
+pub use contact::{pair_kinematics, wall_kinematics, Bodies, Cohesion, ContactForces, Kinematics, SubModels};
 pub use model::{Branch, HistoryValue, Layout, NormalContact, NormalEnergy, NormalModel, PairConstants};
 pub use normal::{hysteresis, normal_force, EepaNormal, Exponents, Hysteresis, Linear, NormalForce, Power, PowerChi};
 pub use params::{

@@ -118,8 +118,10 @@ pub trait NormalModel {
 
     /// The normal force at overlap δ (m) and normal relative velocity vn = (vi − vj)·en (m/s,
     /// negative while approaching), and what it leaves for the other sub-models. `history`
-    /// is the model's share of the contact's history (zeros for a new contact), updated.
-    fn normal(&self, overlap: f64, normal_velocity: f64, constants: &PairConstants, history: &mut [f64]) -> NormalContact;
+    /// is the model's share of the contact's history (zeros for a new contact), updated;
+    /// `update` is LIGGGHTS' `shearupdate` (false in a run's set-up evaluation), which some
+    /// models read for some of their history (hooke/hysteresis), as LIGGGHTS' do.
+    fn normal(&self, overlap: f64, normal_velocity: f64, constants: &PairConstants, history: &mut [f64], update: bool) -> NormalContact;
 
     /// The stiffness that bounds the stable time step 2 sqrt(m*/k), N/m, evaluated at
     /// `overlap` where it depends on it (the stiffest branch); `None` where the model's

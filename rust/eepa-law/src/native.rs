@@ -11,8 +11,12 @@
 //!   `limitForce` (default on) zeroes every negative total force when f0 = 0 (with `fixKc on`
 //!   LIGGGHTS tests a k_adh that is always 0 there), i.e. it removes adhesion altogether.
 //! - `hertz` (normal_model_hertz.h), particle–particle and particle–wall, with `limitForce`.
+//! - `hooke` (normal_model_hooke.h): a linear spring kn fitted to Hertz at the
+//!   `characteristicVelocity`, and `hooke/hysteresis` (normal_model_hooke_hysteresis.h), its
+//!   elasto-plastic adhesive variant.
 //!
-//! Each is a [`NormalModel`] ([`HookeStiffness`], [`EdinburghNormal`], [`Hertz`]), which
+//! Each is a [`NormalModel`] ([`HookeStiffness`], [`EdinburghNormal`], [`Hertz`], [`Hooke`],
+//! [`HookeHysteresis`]), which
 //! [`crate::contact::pair`] and [`crate::contact::wall`] combine with LIGGGHTS' tangential and
 //! rolling models.
 
@@ -69,7 +73,7 @@ impl NormalModel for HookeStiffness {
     const HISTORY: &'static [HistoryValue] = &[];
 
     #[inline(always)]
-    fn normal(&self, overlap: f64, normal_velocity: f64, c: &PairConstants, _: &mut [f64]) -> NormalContact {
+    fn normal(&self, overlap: f64, normal_velocity: f64, c: &PairConstants, _: &mut [f64], _: bool) -> NormalContact {
         hooke_stiffness(self, overlap, normal_velocity, c[0])
     }
 
@@ -186,7 +190,7 @@ impl<E: Exponents> NormalModel for EdinburghNormal<'_, E> {
     }
 
     #[inline(always)]
-    fn normal(&self, overlap: f64, normal_velocity: f64, c: &PairConstants, history: &mut [f64]) -> NormalContact {
+    fn normal(&self, overlap: f64, normal_velocity: f64, c: &PairConstants, history: &mut [f64], _: bool) -> NormalContact {
         edinburgh_stiffness(self.exponents, self.params, overlap, normal_velocity, c[1], &mut history[0])
     }
 
@@ -285,7 +289,7 @@ impl NormalModel for Hertz {
     }
 
     #[inline(always)]
-    fn normal(&self, overlap: f64, normal_velocity: f64, c: &PairConstants, _: &mut [f64]) -> NormalContact {
+    fn normal(&self, overlap: f64, normal_velocity: f64, c: &PairConstants, _: &mut [f64], _: bool) -> NormalContact {
         hertz(self, c[1], overlap, normal_velocity, c[0])
     }
 
@@ -297,6 +301,178 @@ impl NormalModel for Hertz {
 
     fn energy(&self, overlap: f64, _: &[f64], _: &[f64], normal: &NormalContact) -> NormalEnergy {
         NormalEnergy { stored: hertz_energy(normal.stiffness, overlap), plastic: 0.0 }
+    }
+}
+
+/// `hooke` constants of one type pair (normal_model_hooke.h): the spring is fitted to Hertz at
+/// the impact speed `characteristicVelocity`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Hooke {
+    /// Y*, Pa (as for [`Hertz`]).
+    pub effective_youngs_modulus: f64,
+    /// ln e of `coefficientRestitution`.
+    pub log_restitution: f64,
+    /// `characteristicVelocity`, m/s.
+    pub characteristic_velocity: f64,
+    /// `ktToKnUser`: kt = 2/7 kn (LIGGGHTS multiplies by 0.285714286), else kt = kn.
+    pub kt_to_kn: bool,
+    pub tangential_damping: bool,
+    pub limit_force: bool,
+}
+
+impl Hooke {
+    /// kn = 16/15 sqrt(R*) Y* (15 m* v² / (16 sqrt(R*) Y*))^(1/5), N/m: the linear spring that
+    /// reaches Hertz's peak overlap at impact speed v (the same for hooke/hysteresis).
+    #[inline(always)]
+    pub fn stiffness(&self, effective_mass: f64, effective_radius: f64) -> f64 {
+        let sqrtval = effective_radius.sqrt();
+        let (y, v) = (self.effective_youngs_modulus, self.characteristic_velocity);
+        16.0 / 15.0 * sqrtval * y * (15.0 * effective_mass * v * v / (16.0 * sqrtval * y)).powf(0.2)
+    }
+
+    /// γn = sqrt(4 m* kn ln²e / (ln²e + π²)), kg/s (hooke's form of the formula).
+    #[inline(always)]
+    fn damping(&self, effective_mass: f64, kn: f64) -> f64 {
+        let log_sq = self.log_restitution * self.log_restitution;
+        (4.0 * effective_mass * kn * log_sq / (log_sq + std::f64::consts::PI * std::f64::consts::PI)).sqrt()
+    }
+}
+
+/// normal_model_hooke.h: Fn = −γn vn + kn δ, with kn and γn of the pair ([`Hooke::stiffness`]).
+#[inline(always)]
+pub fn hooke(p: &Hooke, kn: f64, gamman: f64, overlap: f64, normal_velocity: f64) -> NormalContact {
+    let kt = if p.kt_to_kn { kn * 0.285714286 } else { kn };
+    let gammat = if p.tangential_damping { gamman } else { 0.0 };
+    let damping = -gamman * normal_velocity;
+    let contact = kn * overlap;
+    let mut force = damping + contact;
+    if p.limit_force && force < 0.0 {
+        force = 0.0;
+    }
+    NormalContact {
+        force,
+        friction_normal_force: force,
+        stiffness: kn,
+        tangential_stiffness: kt,
+        damping: gamman,
+        tangential_damping: gammat,
+        branch: Branch::Elastic,
+    }
+}
+
+impl NormalModel for Hooke {
+    const HISTORY: &'static [HistoryValue] = &[];
+
+    /// Slot 1: kn, slot 3: γn; both depend only on the pair.
+    #[inline(always)]
+    fn pair_constants(&self, effective_mass: f64, effective_radius: f64) -> PairConstants {
+        let kn = self.stiffness(effective_mass, effective_radius);
+        [effective_mass, kn, effective_radius, self.damping(effective_mass, kn)]
+    }
+
+    #[inline(always)]
+    fn normal(&self, overlap: f64, normal_velocity: f64, c: &PairConstants, _: &mut [f64], _: bool) -> NormalContact {
+        hooke(self, c[1], c[3], overlap, normal_velocity)
+    }
+
+    /// None: kn depends on the pair's mass; the Rayleigh time bounds the step.
+    fn timestep_stiffness(&self, _: f64) -> Option<f64> {
+        None
+    }
+
+    fn energy(&self, overlap: f64, _: &[f64], _: &[f64], normal: &NormalContact) -> NormalEnergy {
+        NormalEnergy { stored: linear_energy(normal.stiffness, overlap), plastic: 0.0 }
+    }
+}
+
+/// `hooke/hysteresis` constants of one type pair (normal_model_hooke_hysteresis.h): hooke's
+/// kn for virgin loading, an unloading stiffness k2 that grows from kn to k2max with the
+/// maximum overlap, and an adhesive branch −kc δ (Walton and Braun, with Luding's stiffening).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HookeHysteresis {
+    /// Y*, ln e and v as for hooke (its `ktToKnUser` and `limitForce` are not read).
+    pub hooke: Hooke,
+    /// `coefficientMaxElasticStiffness`: k2max / kn.
+    pub max_stiffness_ratio: f64,
+    /// `coefficientAdhesionStiffness`: kc / kn.
+    pub adhesion_ratio: f64,
+    /// `coefficientPlasticityDepth` φf: the plastic overlap where k2 reaches k2max, in units of
+    /// the diameter 2 R*.
+    pub plasticity_depth: f64,
+}
+
+const HOOKE_HYSTERESIS_HISTORY: [HistoryValue; 1] = [HistoryValue { label: c"max_overlap [m]", flips_on_swap: false }];
+
+impl NormalModel for HookeHysteresis {
+    /// LIGGGHTS registers deltaMax with newton flag 0.
+    const HISTORY: &'static [HistoryValue] = &HOOKE_HYSTERESIS_HISTORY;
+
+    /// Slot 1: kn, slot 3: γn = sqrt(4 m* kn / (1 + (π / ln e)²)) (this model's form).
+    #[inline(always)]
+    fn pair_constants(&self, effective_mass: f64, effective_radius: f64) -> PairConstants {
+        let kn = self.hooke.stiffness(effective_mass, effective_radius);
+        let ratio = std::f64::consts::PI / self.hooke.log_restitution;
+        [effective_mass, kn, effective_radius, (4.0 * effective_mass * kn / (1.0 + ratio * ratio)).sqrt()]
+    }
+
+    /// The maximum overlap follows the overlap on loading in every evaluation; the adhesive
+    /// branch moves it only when `update` (as LIGGGHTS does).
+    #[inline(always)]
+    fn normal(&self, overlap: f64, normal_velocity: f64, c: &PairConstants, history: &mut [f64], update: bool) -> NormalContact {
+        let (kn, reff, gamman) = (c[1], c[2], c[3]);
+        let k2max = kn * self.max_stiffness_ratio;
+        let kc = kn * self.adhesion_ratio;
+        if overlap > history[0] {
+            history[0] = overlap;
+        }
+        let max = history[0];
+        let max_lim = (k2max / (k2max - kn)) * self.plasticity_depth * 2.0 * reff;
+        let adhesive = |history: &mut [f64]| {
+            if update {
+                history[0] = 0.5 * (overlap + (overlap * overlap + 4.0 * ((kn + kc) * overlap * max_lim / (k2max - kn))).sqrt());
+            }
+            (-kc * overlap, Branch::Adhesive)
+        };
+        let (hysteretic, branch) = if max >= max_lim {
+            let trial = k2max * (overlap - max_lim) + kn * max_lim;
+            if trial >= -kc * overlap {
+                (trial, Branch::Elastic)
+            } else {
+                adhesive(history)
+            }
+        } else {
+            let k2 = kn + (k2max - kn) * max / max_lim;
+            let trial = k2 * (overlap - max) + kn * max;
+            if trial >= kn * overlap {
+                (kn * overlap, Branch::Virgin)
+            } else if trial > -kc * overlap {
+                (trial, Branch::Elastic)
+            } else {
+                adhesive(history)
+            }
+        };
+        let force = hysteretic + -gamman * normal_velocity;
+        NormalContact {
+            force,
+            friction_normal_force: force,
+            stiffness: kn,
+            tangential_stiffness: kn,
+            damping: gamman,
+            tangential_damping: if self.hooke.tangential_damping { gamman } else { 0.0 },
+            branch,
+        }
+    }
+
+    /// None: kn depends on the pair's mass; the Rayleigh time bounds the step.
+    fn timestep_stiffness(&self, _: f64) -> Option<f64> {
+        None
+    }
+
+    /// Stored: the elastic energy kn δ²/2 on virgin loading. The unloading branches' energy
+    /// and the plastic work are not split out: the ledger's residual carries them.
+    fn energy(&self, overlap: f64, _: &[f64], _: &[f64], normal: &NormalContact) -> NormalEnergy {
+        let stored = if normal.branch == Branch::Virgin { linear_energy(normal.stiffness, overlap) } else { 0.0 };
+        NormalEnergy { stored, plastic: 0.0 }
     }
 }
 
@@ -402,10 +578,69 @@ mod tests {
         let c = model.pair_constants(1e-6, 2.5e-4);
         assert_eq!(c, [1e-6, p.damping(1e-6), 2.5e-4, 0.0]);
         let (mut a, mut b) = ([0.0], 0.0);
-        let via_model = model.normal(1e-5, -0.1, &c, &mut a);
+        let via_model = model.normal(1e-5, -0.1, &c, &mut a, true);
         assert_eq!(via_model, edinburgh_stiffness(Linear, &p, 1e-5, -0.1, p.damping(1e-6), &mut b));
         assert_eq!(a[0], b);
         assert_eq!(paper_wall().pair_constants(1e-6, 5e-4)[1], 5e-4);
+    }
+
+    fn fitted_hooke() -> Hooke {
+        Hooke {
+            effective_youngs_modulus: 5e6 / (2.0 * (1.0 - 0.45 * 0.45)),
+            log_restitution: 0.5f64.ln(),
+            characteristic_velocity: 2.0,
+            kt_to_kn: false,
+            tangential_damping: true,
+            limit_force: false,
+        }
+    }
+
+    #[test]
+    fn hooke_spring_reaches_hertz_peak_overlap_at_the_characteristic_velocity() {
+        // An undamped linear spring kn hit at v peaks at v sqrt(m*/kn); Hertz peaks at
+        // (15 m* v² / (16 Y* sqrt(R*)))^(2/5).
+        let p = fitted_hooke();
+        let (m, r, v) = (3e-6, 2.5e-4, p.characteristic_velocity);
+        let kn = p.stiffness(m, r);
+        let hertz_peak = (15.0 * m * v * v / (16.0 * p.effective_youngs_modulus * r.sqrt())).powf(0.4);
+        assert!((v * (m / kn).sqrt() / hertz_peak - 1.0).abs() < 1e-12);
+        let c = p.pair_constants(m, r);
+        assert_eq!((c[1], c[2]), (kn, r));
+        // γn gives the restitution e of a linear damped spring: ln e = −π β / sqrt(1 − β²).
+        let beta = c[3] / (2.0 * (m * kn).sqrt());
+        assert!((-std::f64::consts::PI * beta / (1.0 - beta * beta).sqrt() - p.log_restitution).abs() < 1e-12);
+        let n = p.normal(1e-5, 0.0, &c, &mut [], true);
+        assert_eq!((n.force, n.tangential_stiffness, n.tangential_damping), (kn * 1e-5, kn, c[3]));
+        let q = Hooke { kt_to_kn: true, tangential_damping: false, ..p };
+        let n = q.normal(1e-5, 0.0, &c, &mut [], true);
+        assert_eq!((n.tangential_stiffness, n.tangential_damping), (kn * 0.285714286, 0.0));
+    }
+
+    #[test]
+    fn hooke_hysteresis_loads_on_kn_unloads_on_k2_and_holds_on_the_adhesive_branch() {
+        let p = HookeHysteresis { hooke: fitted_hooke(), max_stiffness_ratio: 2.0, adhesion_ratio: 0.2, plasticity_depth: 0.05 };
+        let c = p.pair_constants(3e-6, 2.5e-4);
+        let (kn, reff) = (c[1], c[2]);
+        let (k2max, kc) = (2.0 * kn, 0.2 * kn);
+        let max_lim = 2.0 * 0.05 * 2.0 * reff;
+        let mut h = [0.0];
+        // Virgin loading to 1e-5, below the plastic limit: kn δ, δmax follows.
+        let n = p.normal(1e-5, 0.0, &c, &mut h, true);
+        assert_eq!((n.force, n.branch, h[0]), (kn * 1e-5, Branch::Virgin, 1e-5));
+        // Unloading: k2 (δ − δmax) + kn δmax with k2 = kn + (k2max − kn) δmax / δlim.
+        let k2 = kn + (k2max - kn) * 1e-5 / max_lim;
+        let n = p.normal(8e-6, 0.0, &c, &mut h, true);
+        assert_eq!(n.branch, Branch::Elastic);
+        assert!((n.force - (k2 * (8e-6 - 1e-5) + kn * 1e-5)).abs() < 1e-15 * kn);
+        // Far below: −kc δ, and δmax moves so that the unloading line meets −kc δ at δ.
+        let mut set_up = h;
+        let n = p.normal(1e-6, 0.0, &c, &mut set_up, false);
+        assert_eq!((n.force, n.branch, set_up), (-kc * 1e-6, Branch::Adhesive, h), "a set-up evaluation leaves δmax");
+        let n = p.normal(1e-6, 0.0, &c, &mut h, true);
+        assert_eq!(n.branch, Branch::Adhesive);
+        let k2_new = kn + (k2max - kn) * h[0] / max_lim;
+        assert!((k2_new * (1e-6 - h[0]) + kn * h[0] + kc * 1e-6).abs() < 1e-12 * kn * 1e-6, "δmax {:e}", h[0]);
+        assert!(h[0] < 1e-5);
     }
 
     #[test]
@@ -431,8 +666,8 @@ mod tests {
         // Virgin loading past the maximum, then unloading onto the adhesive branch.
         for (overlap, before) in [(1.2e-5, 1e-5), (4e-6, 1e-5)] {
             let (mut a, mut b) = ([before], [before]);
-            let na = edinburgh.normal(overlap, 0.0, &edinburgh.pair_constants(1e-6, 2.5e-4), &mut a);
-            let nb = eepa.normal(overlap, 0.0, &eepa.pair_constants(1e-6, 2.5e-4), &mut b);
+            let na = edinburgh.normal(overlap, 0.0, &edinburgh.pair_constants(1e-6, 2.5e-4), &mut a, true);
+            let nb = eepa.normal(overlap, 0.0, &eepa.pair_constants(1e-6, 2.5e-4), &mut b, true);
             assert_eq!((na.force, na.branch, a), (nb.force, nb.branch, b));
             let (ea, eb) = (edinburgh.energy(overlap, &[before], &a, &na), eepa.energy(overlap, &[before], &b, &nb));
             assert_eq!(ea, eb);
@@ -451,11 +686,11 @@ mod tests {
             tangential_damping: true,
             limit_force: false,
         };
-        let n = hooke.normal(1e-5, 0.0, &hooke.pair_constants(1e-6, 2.5e-4), &mut []);
+        let n = hooke.normal(1e-5, 0.0, &hooke.pair_constants(1e-6, 2.5e-4), &mut [], true);
         assert_eq!(hooke.energy(1e-5, &[], &[], &n), NormalEnergy { stored: 0.5 * 1e3 * 1e-10, plastic: 0.0 });
         assert_eq!(hooke.timestep_stiffness(1e-5), Some(1e3));
         let wall = paper_wall();
-        let n = wall.normal(1e-6, 0.0, &wall.pair_constants(1e-6, 5e-4), &mut []);
+        let n = wall.normal(1e-6, 0.0, &wall.pair_constants(1e-6, 5e-4), &mut [], true);
         // ∫ F dδ of F = c δ^1.5 (c = 4/3 Y* sqrt(R)) is 0.4 c δ^2.5 = 0.4 F δ.
         let stored = wall.energy(1e-6, &[], &[], &n).stored;
         assert!((stored - 0.4 * n.force * 1e-6).abs() < 1e-12 * stored);

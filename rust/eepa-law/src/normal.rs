@@ -399,7 +399,7 @@ impl<E: Exponents> NormalModel for EepaNormal<'_, E> {
     }
 
     #[inline(always)]
-    fn normal(&self, overlap: f64, normal_velocity: f64, c: &PairConstants, history: &mut [f64]) -> NormalContact {
+    fn normal(&self, overlap: f64, normal_velocity: f64, c: &PairConstants, history: &mut [f64], _: bool) -> NormalContact {
         self.evaluate(overlap, normal_velocity, c, &mut history[0]).contact
     }
 
@@ -417,7 +417,13 @@ impl Law {
     /// The tangential and rolling sub-models of this type pair, as the contact assembly takes them.
     pub fn sub_models(&self) -> SubModels {
         let p = &self.params;
-        SubModels { tangential: p.tangential, rolling: p.rolling, friction: p.friction, rolling_friction: p.rolling_friction }
+        SubModels {
+            tangential: p.tangential,
+            rolling: p.rolling,
+            cohesion: crate::contact::Cohesion::Off,
+            friction: p.friction,
+            rolling_friction: p.rolling_friction,
+        }
     }
 
     /// Where the contact history of this configuration keeps what: the normal law's maximum

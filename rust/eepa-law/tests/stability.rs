@@ -167,6 +167,7 @@ fn zero_and_denormal_overlaps_through_the_whole_contact_are_finite() {
                 let kin = Kinematics {
                     en: [1.0, 0.0, 0.0],
                     overlap,
+                    distance: 1e-3 - overlap,
                     normal_velocity: -0.2,
                     tangential_velocity: [0.0, 0.01, 0.0],
                     lever_i: 5e-4,

@@ -4,8 +4,8 @@
 //! concrete normal model plus LIGGGHTS' tangential and rolling sub-models. The force loops are
 //! monomorphised over the resolved law (see `step::force`), so nothing is dispatched per contact.
 
-use eepa_law::contact::SubModels;
-use eepa_law::native::{EdinburghNormal, EdinburghStiffness, Hertz, HookeStiffness};
+use eepa_law::contact::{Cohesion, SubModels};
+use eepa_law::native::{EdinburghNormal, EdinburghStiffness, Hertz, Hooke, HookeHysteresis, HookeStiffness};
 use eepa_law::{FrictionLimit, HistoryValue, Law, Layout, Linear, NormalModel, NormalParams, PairParams, RollingModel, Shape, TangentialModel};
 
 use super::parse::on_off;
@@ -22,6 +22,28 @@ pub enum NormalKind {
     HookeStiffness,
     /// `hertz`.
     Hertz,
+    /// `hooke`: kn from Young's modulus and `characteristicVelocity`.
+    Hooke,
+    /// `hooke/hysteresis`.
+    HookeHysteresis,
+}
+
+/// LIGGGHTS' cohesion models (`cohesion sjkr | sjkr2 | off`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CohesionKind {
+    Off,
+    Sjkr,
+    Sjkr2,
+}
+
+impl CohesionKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            CohesionKind::Off => "off",
+            CohesionKind::Sjkr => "sjkr",
+            CohesionKind::Sjkr2 => "sjkr2",
+        }
+    }
 }
 
 impl NormalKind {
@@ -31,6 +53,8 @@ impl NormalKind {
             NormalKind::EdinburghStiffness => "edinburgh/stiffness",
             NormalKind::HookeStiffness => "hooke/stiffness",
             NormalKind::Hertz => "hertz",
+            NormalKind::Hooke => "hooke",
+            NormalKind::HookeHysteresis => "hooke/hysteresis",
         }
     }
 
@@ -41,6 +65,8 @@ impl NormalKind {
             NormalKind::EdinburghStiffness => <EdinburghNormal<Linear> as NormalModel>::HISTORY,
             NormalKind::HookeStiffness => HookeStiffness::HISTORY,
             NormalKind::Hertz => Hertz::HISTORY,
+            NormalKind::Hooke => Hooke::HISTORY,
+            NormalKind::HookeHysteresis => HookeHysteresis::HISTORY,
         }
     }
 }
@@ -50,6 +76,7 @@ impl NormalKind {
 pub struct GranSpec {
     pub normal: NormalKind,
     pub tangential: TangentialModel,
+    pub cohesion: CohesionKind,
     pub rolling: RollingModel,
     /// `tangential_damping` (default on for every model here).
     pub tangential_damping: bool,
@@ -65,6 +92,8 @@ pub struct GranSpec {
     pub eepa_repulsive_friction: bool,
     /// `torsionTorque` (rolling models; must be off).
     pub torsion_torque: bool,
+    /// `ktToKnUser` (hooke): kt = 2/7 kn.
+    pub kt_to_kn: bool,
 }
 
 impl GranSpec {
@@ -82,9 +111,11 @@ impl GranSpec {
             "edinburgh/stiffness" => NormalKind::EdinburghStiffness,
             "hooke/stiffness" => NormalKind::HookeStiffness,
             "hertz" => NormalKind::Hertz,
+            "hooke" => NormalKind::Hooke,
+            "hooke/hysteresis" => NormalKind::HookeHysteresis,
             other => {
                 return Err(format!(
-                    "normal model '{other}' is not supported (supported: eepa, edinburgh/stiffness, hooke/stiffness, hertz)"
+                    "normal model '{other}' is not supported (supported: eepa, edinburgh/stiffness, hooke/stiffness, hertz, hooke, hooke/hysteresis)"
                 ))
             }
         };
@@ -102,12 +133,15 @@ impl GranSpec {
             };
             i += 2;
         }
+        let mut cohesion = CohesionKind::Off;
         if word(i) == Some("cohesion") {
-            match word(i + 1) {
-                Some("off") => {}
-                Some(other) => return Err(format!("cohesion model '{other}' is not supported (only 'off')")),
+            cohesion = match word(i + 1) {
+                Some("off") => CohesionKind::Off,
+                Some("sjkr") => CohesionKind::Sjkr,
+                Some("sjkr2") => CohesionKind::Sjkr2,
+                Some(other) => return Err(format!("cohesion model '{other}' is not supported (supported: sjkr, sjkr2, off)")),
                 None => return Err("'cohesion' needs a model name".into()),
-            }
+            };
             i += 2;
         }
         let mut rolling = RollingModel::Off;
@@ -135,6 +169,14 @@ impl GranSpec {
             }
             i += 2;
         }
+        // The LIGGGHTS plugin registers its models and rolling models with cohesion off only: a
+        // model exists in both engines or in neither.
+        if cohesion != CohesionKind::Off && (normal == NormalKind::Eepa || matches!(rolling, RollingModel::Edem | RollingModel::EdemImplicit)) {
+            return Err(format!(
+                "cohesion {} is not available with model eepa or rolling_friction edem / edem/implicit (the LIGGGHTS plugin registers those with cohesion off only)",
+                cohesion.name()
+            ));
+        }
         for w in &args[i..] {
             if matches!(w.as_str(), "tangential" | "cohesion" | "rolling_friction" | "surface" | "model") {
                 // LIGGGHTS' order is fixed: a sub-model word after the settings started is an error.
@@ -146,6 +188,7 @@ impl GranSpec {
         let spec = GranSpec {
             normal,
             tangential,
+            cohesion,
             rolling,
             tangential_damping: true,
             limit_force: None,
@@ -154,6 +197,7 @@ impl GranSpec {
             eepa_friction_limit: false,
             eepa_repulsive_friction: false,
             torsion_torque: false,
+            kt_to_kn: false,
         };
         Ok((spec, i))
     }
@@ -173,13 +217,25 @@ impl GranSpec {
                 "absolute_damping" if normal == NormalKind::HookeStiffness => self.absolute_damping = on,
                 "eepaFrictionLimit" if normal == NormalKind::Eepa => self.eepa_friction_limit = on,
                 "eepaRepulsiveFriction" if normal == NormalKind::Eepa => self.eepa_repulsive_friction = on,
+                // hooke/hysteresis inherits hooke's settings (and reads neither).
+                "ktToKnUser" if matches!(normal, NormalKind::Hooke | NormalKind::HookeHysteresis) => self.kt_to_kn = on,
+                "viscous" if matches!(normal, NormalKind::Hooke | NormalKind::HookeHysteresis) => {
+                    if on {
+                        return Err("setting 'viscous on' (the Stokes-number restitution) is not supported".into());
+                    }
+                }
+                "tangential_reduce" if self.cohesion != CohesionKind::Off => {
+                    if on {
+                        return Err("setting 'tangential_reduce on' is not supported".into());
+                    }
+                }
                 "torsionTorque" if self.rolling == RollingModel::Cdt || self.rolling == RollingModel::Epsd2 => {
                     if on {
                         return Err("setting 'torsionTorque on' is not supported".into());
                     }
                     self.torsion_torque = false;
                 }
-                "computeElasticPotential" | "computeDissipatedEnergy" | "heating_normal_hertz" | "heating_tracking"
+                "computeElasticPotential" | "computeDissipatedEnergy" | "heating_normal_hertz" | "heating_normal_hooke" | "heating_tracking"
                 | "heating_tangential_history" | "disableNormalWhenBonded" => {
                     if on {
                         return Err(format!("setting '{key} on' is not supported"));
@@ -241,6 +297,9 @@ pub enum NormalLaws {
     Edinburgh { params: Table<EdinburghStiffness>, shape: Shape },
     Hooke(Table<HookeStiffness>),
     Hertz(Table<Hertz>),
+    /// `hooke` (the Hooke above is `hooke/stiffness`).
+    HookeFitted(Table<Hooke>),
+    HookeHysteresis(Table<HookeHysteresis>),
 }
 
 /// Everything the force loop needs for one contact style (the pair style or one wall).
@@ -315,23 +374,79 @@ impl ResolvedGran {
             Ok(e)
         };
 
+        // Young's modulus and Poisson's ratio per type, checked as LIGGGHTS' Yeff and Geff do.
+        let elastic = || -> Result<(Vec<f64>, Vec<f64>), String> {
+            let youngs = props.per_type("youngsModulus", n, &model_caller)?;
+            let poisson = props.per_type("poissonsRatio", n, &model_caller)?;
+            for &y in &youngs {
+                if y < 5e6 {
+                    return Err(format!("{model_caller}: youngsModulus >= 5e6 required for SI units, got {y}"));
+                }
+                if y > 1e9 && !ctx.hard_particles {
+                    return Err(format!(
+                        "{model_caller}: youngsModulus <= 1e9 required for SI units (use command 'hard_particles yes' to override), got {y}"
+                    ));
+                }
+            }
+            if let Some(bad) = poisson.iter().find(|&&v| !(0.0..=0.5).contains(&v)) {
+                return Err(format!("{model_caller}: 0 <= poissonsRatio <= 0.5 required, got {bad}"));
+            }
+            Ok((youngs, poisson))
+        };
+        // hooke's constants of each pair (also hooke/hysteresis's).
+        let hooke = || -> Result<Vec<Hooke>, String> {
+            let (youngs, poisson) = elastic()?;
+            let e = restitution("coefficientRestitution")?;
+            let velocity = props.scalar("characteristicVelocity", &model_caller)?;
+            if !(velocity >= 1e-2) {
+                return Err(format!("{model_caller}: characteristicVelocity >= 1e-2 required for SI units, got {velocity}"));
+            }
+            Ok(pairs
+                .iter()
+                .map(|&(i, j)| Hooke {
+                    // Y* exactly as for hertz (global_properties.cpp's one formula).
+                    effective_youngs_modulus: Hertz::from_materials(youngs[i - 1], poisson[i - 1], youngs[j - 1], poisson[j - 1], 0.5, true, false)
+                        .effective_youngs_modulus,
+                    log_restitution: at(&e, (i, j)).ln(),
+                    characteristic_velocity: velocity,
+                    kt_to_kn: spec.kt_to_kn,
+                    tangential_damping: spec.tangential_damping,
+                    limit_force: spec.limit_force(),
+                })
+                .collect())
+        };
+
         let normal = match spec.normal {
-            NormalKind::Hertz => {
-                let youngs = props.per_type("youngsModulus", n, &model_caller)?;
-                let poisson = props.per_type("poissonsRatio", n, &model_caller)?;
-                for &y in &youngs {
-                    if y < 5e6 {
-                        return Err(format!("{model_caller}: youngsModulus >= 5e6 required for SI units, got {y}"));
+            NormalKind::Hooke => NormalLaws::HookeFitted(make(tj, hooke()?)),
+            NormalKind::HookeHysteresis => {
+                let ratio2 = props.per_type_pair("coefficientMaxElasticStiffness", n, &model_caller)?;
+                let ratio_c = props.per_type_pair("coefficientAdhesionStiffness", n, &model_caller)?;
+                let depth = props.per_type_pair("coefficientPlasticityDepth", n, &model_caller)?;
+                let mut values = Vec::with_capacity(pairs.len());
+                for (h, &p) in hooke()?.into_iter().zip(&pairs) {
+                    let v = HookeHysteresis {
+                        hooke: h,
+                        max_stiffness_ratio: at(&ratio2, p),
+                        adhesion_ratio: at(&ratio_c, p),
+                        plasticity_depth: at(&depth, p),
+                    };
+                    // LIGGGHTS checks none of these; outside them its formulas divide by zero
+                    // or give a negative plastic overlap.
+                    if !(v.max_stiffness_ratio > 1.0) {
+                        return Err(format!("{model_caller}: coefficientMaxElasticStiffness (k2max/kn) must be > 1, got {}", v.max_stiffness_ratio));
                     }
-                    if y > 1e9 && !ctx.hard_particles {
+                    if !(v.adhesion_ratio >= 0.0) || !(v.plasticity_depth > 0.0) {
                         return Err(format!(
-                            "{model_caller}: youngsModulus <= 1e9 required for SI units (use command 'hard_particles yes' to override), got {y}"
+                            "{model_caller}: coefficientAdhesionStiffness >= 0 and coefficientPlasticityDepth > 0 required, got {} and {}",
+                            v.adhesion_ratio, v.plasticity_depth
                         ));
                     }
+                    values.push(v);
                 }
-                if let Some(bad) = poisson.iter().find(|&&v| !(0.0..=0.5).contains(&v)) {
-                    return Err(format!("{model_caller}: 0 <= poissonsRatio <= 0.5 required, got {bad}"));
-                }
+                NormalLaws::HookeHysteresis(make(tj, values))
+            }
+            NormalKind::Hertz => {
+                let (youngs, poisson) = elastic()?;
                 let e = restitution("coefficientRestitution")?;
                 let values = pairs
                     .iter()
@@ -472,11 +587,21 @@ impl ResolvedGran {
         } else {
             None
         };
+        let cohesion_density = if spec.cohesion != CohesionKind::Off {
+            Some(props.per_type_pair("cohesionEnergyDensity", n, &format!("{caller}: cohesion model"))?)
+        } else {
+            None
+        };
         let sub_values: Vec<SubModels> = pairs
             .iter()
             .map(|&p| SubModels {
                 tangential: spec.tangential,
                 rolling: spec.rolling,
+                cohesion: match (spec.cohesion, &cohesion_density) {
+                    (CohesionKind::Sjkr, Some(k)) => Cohesion::Sjkr { energy_density: at(k, p) },
+                    (CohesionKind::Sjkr2, Some(k)) => Cohesion::Sjkr2 { energy_density: at(k, p) },
+                    _ => Cohesion::Off,
+                },
                 friction: friction.as_ref().map_or(0.0, |t| at(t, p)),
                 rolling_friction: rolling_friction.as_ref().map_or(0.0, |t| at(t, p)),
             })
@@ -508,6 +633,19 @@ mod tests {
         assert_eq!(used, 6);
         spec.parse_settings(&args[used..]).unwrap();
         assert_eq!((spec.tangential, spec.rolling, spec.fix_kc, spec.limit_force()), (TangentialModel::History, RollingModel::Cdt, true, false));
+    }
+
+    #[test]
+    fn cohesion_and_hooke_settings_are_read() {
+        let args = words("model hooke tangential history cohesion sjkr2 rolling_friction cdt ktToKnUser on tangential_reduce off viscous off");
+        let (mut spec, used) = GranSpec::parse_models(&args).unwrap();
+        assert_eq!(used, 8);
+        spec.parse_settings(&args[used..]).unwrap();
+        assert_eq!((spec.normal, spec.cohesion, spec.rolling, spec.kt_to_kn), (NormalKind::Hooke, CohesionKind::Sjkr2, RollingModel::Cdt, true));
+        let (spec, _) = GranSpec::parse_models(&words("model hooke/hysteresis cohesion sjkr")).unwrap();
+        assert_eq!((spec.normal, spec.cohesion), (NormalKind::HookeHysteresis, CohesionKind::Sjkr));
+        assert_eq!(spec.normal.history().len(), 1);
+        assert!(GranSpec::parse_models(&words("model hertz cohesion tangential history")).unwrap_err().contains("'tangential'"));
     }
 
     #[test]

@@ -102,7 +102,8 @@ impl<T: TangentialKind + Sync, R: RollingKind + Sync> SubKinds for FixedSub<T, R
     #[inline(always)]
     fn fix(s: SubModels) -> SubModels {
         match Self::FIXED {
-            Some((tangential, rolling)) => SubModels { tangential, rolling, ..s },
+            // uniform_subs gives a fixed pair only without cohesion.
+            Some((tangential, rolling)) => SubModels { tangential, rolling, cohesion: eepa_law::Cohesion::Off, ..s },
             None => s,
         }
     }
@@ -130,13 +131,14 @@ impl<'a, S: SubKinds> SubTable<'a, S> {
 }
 
 /// The (tangential, rolling) models shared by every entry of a sub-model table, if they are
-/// shared (a pair style's always are: LIGGGHTS has one per style).
+/// shared (a pair style's always are: LIGGGHTS has one per style) and no cohesion model adds
+/// to them (a cohesive style reads its sub-models from the table).
 pub fn uniform_subs(table: &Table<SubModels>) -> Option<(TangentialModel, eepa_law::RollingModel)> {
     let first = table.values.first()?;
     table
         .values
         .iter()
-        .all(|s| s.tangential == first.tangential && s.rolling == first.rolling)
+        .all(|s| s.tangential == first.tangential && s.rolling == first.rolling && s.cohesion == eepa_law::Cohesion::Off)
         .then_some((first.tangential, first.rolling))
 }
 
@@ -164,7 +166,8 @@ pub trait Models: Sync {
     }
 }
 
-/// A table of models that are their own parameters (`hooke/stiffness`, `hertz`).
+/// A table of models that are their own parameters (`hooke/stiffness`, `hertz`, `hooke`,
+/// `hooke/hysteresis`).
 #[derive(Clone, Copy)]
 pub struct Plain<'a, M>(pub &'a Table<M>);
 
@@ -256,9 +259,9 @@ impl NormalModel for EepaAnyShape<'_> {
         let law = self.0;
         with_shape!(law.normal.shape, e => EepaNormal { law, exponents: e }.pair_constants(effective_mass, effective_radius))
     }
-    fn normal(&self, overlap: f64, normal_velocity: f64, constants: &PairConstants, history: &mut [f64]) -> eepa_law::NormalContact {
+    fn normal(&self, overlap: f64, normal_velocity: f64, constants: &PairConstants, history: &mut [f64], update: bool) -> eepa_law::NormalContact {
         let law = self.0;
-        with_shape!(law.normal.shape, e => EepaNormal { law, exponents: e }.normal(overlap, normal_velocity, constants, history))
+        with_shape!(law.normal.shape, e => EepaNormal { law, exponents: e }.normal(overlap, normal_velocity, constants, history, update))
     }
     fn timestep_stiffness(&self, overlap: f64) -> Option<f64> {
         let law = self.0;
@@ -360,6 +363,14 @@ macro_rules! with_kernel {
                 $body
             }
             $crate::scene::materials::NormalLaws::Hertz(params) => {
+                let $k = $crate::step::force::Kernel { models: $crate::step::force::Plain(params), sub };
+                $body
+            }
+            $crate::scene::materials::NormalLaws::HookeFitted(params) => {
+                let $k = $crate::step::force::Kernel { models: $crate::step::force::Plain(params), sub };
+                $body
+            }
+            $crate::scene::materials::NormalLaws::HookeHysteresis(params) => {
                 let $k = $crate::step::force::Kernel { models: $crate::step::force::Plain(params), sub };
                 $body
             }

@@ -107,7 +107,8 @@ fn estimates_of(scene: &Scene, law: &ResolvedGran, wall: Option<(&str, u32)>, ou
                 let e = spring_timestep(&l.normal, m1, if m2.is_finite() { m2 } else { 1e300 }, 0.01 * ri);
                 out.push(Estimate { seconds: e.spring_damped, what: format!("{}, spring of the unloading branch", contact(i, label_j)), of: of.clone() });
             }
-            NormalLaws::Hertz(_) => {
+            // hooke's kn is fitted to Hertz: Hertz's bound holds.
+            NormalLaws::Hertz(_) | NormalLaws::HookeFitted(_) | NormalLaws::HookeHysteresis(_) => {
                 let props = &scene.properties;
                 let (Ok(youngs), Ok(poisson)) = (props.per_type("youngsModulus", n, "timestep"), props.per_type("poissonsRatio", n, "timestep")) else {
                     continue;

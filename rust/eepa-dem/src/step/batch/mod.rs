@@ -427,7 +427,7 @@ mod tests {
         };
         Case {
             bodies: Bodies { delta, radius_i: ri, radius_j: rj, velocity_i: rng.vec(0.5), velocity_j: rng.vec(0.5), omega_i, omega_j },
-            sub: SubModels { tangential: TangentialModel::History, rolling, friction: rng.range(0.0, 1.0), rolling_friction: rng.range(0.0, 1.0) },
+            sub: SubModels { tangential: TangentialModel::History, rolling, cohesion: eepa_law::contact::Cohesion::Off, friction: rng.range(0.0, 1.0), rolling_friction: rng.range(0.0, 1.0) },
             history: [max_overlap, shear[0], shear[1], shear[2]],
             meff: rng.range(1e-7, 1e-6),
         }
