@@ -282,3 +282,32 @@ fn fill_deck_matches_liggghts_through_atom_sorts_and_history_sign_flips() {
     let v8 = |step| b[&(step, 8)][3];
     assert!((v8(3045) - v8(3040)).abs() > 10.0 * (v8(3040) - v8(3035)).abs(), "{} {} {}", v8(3035), v8(3040), v8(3045));
 }
+
+/// With shrink-wrapped sides (`boundary m m m`, as LIGGGHTS' tutorials have) LIGGGHTS counts
+/// the box as changing and measures the insertion region's volume again before each
+/// `insert/pack`, from the region's random stream: the same spheres as LIGGGHTS at each of
+/// three insertions.
+#[test]
+fn insert_pack_in_a_shrink_wrapped_box_inserts_the_same_spheres_as_liggghts() {
+    let deck = |file: &str| {
+        let fmt = "\"%d %.17g %.17g %.17g %.17g %.17g %.17g %.17g\"";
+        format!(
+            "{}fix ins all insert/pack seed 86028121 distributiontemplate pdd maxattempt 100 insert_every 2500 \
+             overlapcheck yes all_in yes vel constant 0.0 0.0 -3.0 region rain particles_in_region 60 ntry_mc 10000\n\
+             fix integr all nve/sphere\nthermo_modify lost ignore norm no\n\
+             dump d all custom 2500 {file} id x y z vx vy vz radius\ndump_modify d format {fmt}\nrun 5001\n",
+            rain_head().replace("boundary f f f", "boundary m m m")
+        )
+    };
+    let dir = tempfile::tempdir().unwrap();
+    run_liggghts(dir.path(), &deck("dump.liggghts"));
+    run_dem(dir.path(), &deck("dump.dem"));
+    let a = read_dump(&dir.path().join("dump.liggghts"));
+    let b = read_dump(&dir.path().join("dump.dem"));
+    assert_eq!(a.keys().collect::<Vec<_>>(), b.keys().collect::<Vec<_>>(), "different steps or atom IDs");
+    for (k, va) in &a {
+        assert_eq!(va, &b[k], "step {} atom {}", k.0, k.1);
+    }
+    let at = |step: u64| a.keys().filter(|k| k.0 == step).count();
+    assert!(at(2500) == 60 && at(5000) > 60, "a top-up at step 2501 expected: {} and {} spheres", at(2500), at(5000));
+}

@@ -1,8 +1,9 @@
 //! `rolling_friction edem/implicit` in Debian's LIGGGHTS (with the plugin's
 //! `fix eepa/rolling/implicit`) against eepa-dem, bit for bit: a spin-down on a Hertz floor,
-//! two spinning spheres colliding with the paper's law and with LIGGGHTS' own Hertz law; the
-//! same deck on two MPI ranks against one, with the contact crossing the processor boundary;
-//! and the errors a deck meets (the pass missing at a wall, removed with `unfix`).
+//! two spinning spheres colliding with the paper's law and with LIGGGHTS' own Hertz and hooke
+//! laws (hooke also with `edem`); the same deck on two MPI ranks against one, with the contact
+//! crossing the processor boundary; and the errors a deck meets (the pass missing at a wall,
+//! removed with `unfix`).
 
 mod common;
 
@@ -63,6 +64,18 @@ fn two_spheres_with_liggghts_hertz_collide_alike_in_both_engines() {
     assert_engines_agree("hertz, history, edem/implicit", |d| {
         two_spheres(d, "model hertz tangential history rolling_friction edem/implicit", HERTZ, 0.00099, 0.05, 3000)
     });
+}
+
+/// LIGGGHTS' `hooke` (kn fitted to Hertz at `characteristicVelocity`) under the plugin's
+/// rolling models, which eepa-dem now runs too.
+#[test]
+fn two_spheres_with_liggghts_hooke_collide_alike_in_both_engines() {
+    let materials = format!("{HERTZ}\nfix m6 all property/global characteristicVelocity scalar 0.5");
+    for rolling in ["edem", "edem/implicit"] {
+        assert_engines_agree(&format!("hooke, history, {rolling}"), |d| {
+            two_spheres(d, &format!("model hooke tangential history rolling_friction {rolling}"), &materials, 0.00099, 0.05, 3000)
+        });
+    }
 }
 
 /// The pair drifts across x = 0, where two ranks split the box, while in contact (an

@@ -775,6 +775,13 @@ impl Insert {
                 f.next_step = 0;
             }
         };
+        // FixInsertPack::insertion_fraction: LIGGGHTS counts a shrink-wrapped box as changing
+        // (Domain::init sets box_change_size for `s`/`m` sides), so it measures the region's
+        // volume again before every insertion, drawing from the region's random stream that
+        // the positions then take.
+        if self.pack.is_some() && domain.shrink_wrapped() {
+            self.region_volume = self.volume_mc(&region, &domain)?;
+        }
         let list = self.dist.randomize_list(n);
         if n == 0 {
             if self.nflowrate > 0.0 || self.massflowrate > 0.0 {
