@@ -56,18 +56,17 @@ def thermo_rows(log):
     return rows
 
 
-def last_vtk(post, stem):
-    files = sorted(post.glob(f"{stem}_*.vtk"), key=lambda p: int(re.search(r"_(\d+)\.vtk$", p.name).group(1)) if re.search(r"_(\d+)\.vtk$", p.name) else -1)
-    files = [f for f in files if re.search(rf"^{re.escape(stem)}_\d+\.vtk$", f.name)]
-    return files[-1] if files else None
-
-
-def mean_height(vtk):
-    words = vtk.read_text().split()
-    k = words.index("POINTS")
-    n = int(words[k + 1])
-    z = [float(words[k + 3 + 3 * i + 2]) for i in range(n)]
-    return sum(z) / n if n else float("nan")
+def vtk_dumps(work, deck):
+    """The deck's `dump custom/vtk` files in `work/post`, as (step, path), by step."""
+    stem = None
+    for line in (work / deck).read_text().splitlines():
+        m = re.search(r"custom/vtk\s+\d+\s+post/(\S+)_\*\.vtk", line)
+        if m:
+            stem = m.group(1)
+    if stem is None:
+        return []
+    found = ((re.fullmatch(rf"{re.escape(stem)}_(\d+)\.vtk", f.name), f) for f in (work / "post").glob(f"{stem}_*.vtk"))
+    return sorted((int(m.group(1)), f) for m, f in found if m)
 
 
 def run(engine_cmd, folder, deck, work, twin=0):
@@ -95,13 +94,10 @@ def run(engine_cmd, folder, deck, work, twin=0):
 def outcome(work, deck, log):
     rows = thermo_rows(log)
     kes = [float(r[1].split()[2]) for r in rows[-10:]]
-    stem = None
-    for line in (work / deck).read_text().splitlines():
-        m = re.search(r"custom/vtk\s+\d+\s+post/(\S+)_\*\.vtk", line)
-        if m:
-            stem = m.group(1)
-    vtk = last_vtk(work / "post", stem) if stem else None
-    return {"height": mean_height(vtk) if vtk else float("nan"), "ke": sum(kes) / len(kes), "rows": rows}
+    dumps = vtk_dumps(work, deck)
+    atoms = vtk_atoms(dumps[-1][1]) if dumps else {}
+    height = sum(p[2] for p in atoms.values()) / len(atoms) if atoms else float("nan")
+    return {"height": height, "ke": sum(kes) / len(kes), "rows": rows}
 
 
 def vtk_atoms(path):
@@ -120,15 +116,9 @@ def vtk_atoms(path):
 def positions_agree_until(work_a, work_b, deck):
     """The last VTK dump step up to which every sphere (by id) is at the same place in both runs,
     to the 6 significant digits of LIGGGHTS' VTK output, and the first step where one is not."""
-    stem = None
-    for line in (work_a / deck).read_text().splitlines():
-        m = re.search(r"custom/vtk\s+\d+\s+post/(\S+)_\*\.vtk", line)
-        if m:
-            stem = m.group(1)
-    steps = sorted(int(m.group(1)) for f in (work_a / "post").glob(f"{stem}_*.vtk") if (m := re.fullmatch(rf"{re.escape(stem)}_(\d+)\.vtk", f.name)))
     last = None
-    for step in steps:
-        a, b = vtk_atoms(work_a / "post" / f"{stem}_{step}.vtk"), vtk_atoms(work_b / "post" / f"{stem}_{step}.vtk")
+    for step, path in vtk_dumps(work_a, deck):
+        a, b = vtk_atoms(path), vtk_atoms(work_b / "post" / path.name)
         # LIGGGHTS writes 6 significant digits: a coordinate agrees within half a unit of its last.
         if a.keys() != b.keys() or any(abs(a[i][d] - b[i][d]) > 5e-6 * abs(b[i][d]) + 1e-15 for i in a for d in range(3)):
             return last, step

@@ -25,6 +25,32 @@ use crate::model::{HistoryValue, NormalContact, NormalEnergy, NormalModel, PairC
 use crate::model::Branch;
 use crate::normal::Exponents;
 
+/// What LIGGGHTS' spring models (hooke/stiffness, hertz, hooke) leave in sidata: Fn = −γn vn
+/// + kn δ, set to 0 where negative with `limitForce`, and their stiffnesses and damping.
+#[inline(always)]
+fn spring_contact(kn: f64, kt: f64, gamman: f64, gammat: f64, overlap: f64, normal_velocity: f64, limit_force: bool) -> NormalContact {
+    let damping = -gamman * normal_velocity;
+    let contact = kn * overlap;
+    let mut force = damping + contact;
+    if limit_force && force < 0.0 {
+        force = 0.0;
+    }
+    NormalContact {
+        force,
+        friction_normal_force: force,
+        stiffness: kn,
+        tangential_stiffness: kt,
+        damping: gamman,
+        tangential_damping: gammat,
+        branch: Branch::Elastic,
+    }
+}
+
+/// Y* = 1 / ((1 − νi²)/Ei + (1 − νj²)/Ej), Pa, as global_properties.cpp forms LIGGGHTS' Yeff.
+pub fn effective_youngs_modulus(youngs_i: f64, poisson_i: f64, youngs_j: f64, poisson_j: f64) -> f64 {
+    1.0 / ((1.0 - poisson_i * poisson_i) / youngs_i + (1.0 - poisson_j * poisson_j) / youngs_j)
+}
+
 /// `hooke/stiffness` constants of one type pair (property values as given in the deck).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct HookeStiffness {
@@ -52,21 +78,7 @@ pub fn hooke_stiffness(p: &HookeStiffness, overlap: f64, normal_velocity: f64, e
     if !p.tangential_damping {
         gammat = 0.0;
     }
-    let damping = -gamman * normal_velocity;
-    let contact = p.kn * overlap;
-    let mut force = damping + contact;
-    if p.limit_force && force < 0.0 {
-        force = 0.0;
-    }
-    NormalContact {
-        force,
-        friction_normal_force: force,
-        stiffness: p.kn,
-        tangential_stiffness: p.kt,
-        damping: gamman,
-        tangential_damping: gammat,
-        branch: Branch::Elastic,
-    }
+    spring_contact(p.kn, p.kt, gamman, gammat, overlap, normal_velocity, p.limit_force)
 }
 
 impl NormalModel for HookeStiffness {
@@ -240,7 +252,7 @@ impl Hertz {
         let (yi, vi, yj, vj) = (youngs_i, poisson_i, youngs_j, poisson_j);
         let log_e = restitution.ln();
         Hertz {
-            effective_youngs_modulus: 1.0 / ((1.0 - vi * vi) / yi + (1.0 - vj * vj) / yj),
+            effective_youngs_modulus: effective_youngs_modulus(yi, vi, yj, vj),
             effective_shear_modulus: 1.0 / (2.0 * (2.0 - vi) * (1.0 + vi) / yi + 2.0 * (2.0 - vj) * (1.0 + vj) / yj),
             damping_ratio: log_e / (log_e * log_e + std::f64::consts::PI * std::f64::consts::PI).sqrt(),
             tangential_damping,
@@ -262,21 +274,7 @@ pub fn hertz(p: &Hertz, effective_radius: f64, overlap: f64, normal_velocity: f6
     let gamman = -2.0 * SQRT_FIVE_OVER_SIX * p.damping_ratio * (sn * effective_mass).sqrt();
     let gammat =
         if p.tangential_damping { -2.0 * SQRT_FIVE_OVER_SIX * p.damping_ratio * (st * effective_mass).sqrt() } else { 0.0 };
-    let damping = -gamman * normal_velocity;
-    let contact = kn * overlap;
-    let mut force = damping + contact;
-    if p.limit_force && force < 0.0 {
-        force = 0.0;
-    }
-    NormalContact {
-        force,
-        friction_normal_force: force,
-        stiffness: kn,
-        tangential_stiffness: kt,
-        damping: gamman,
-        tangential_damping: gammat,
-        branch: Branch::Elastic,
-    }
+    spring_contact(kn, kt, gamman, gammat, overlap, normal_velocity, p.limit_force)
 }
 
 impl NormalModel for Hertz {
@@ -343,21 +341,7 @@ impl Hooke {
 pub fn hooke(p: &Hooke, kn: f64, gamman: f64, overlap: f64, normal_velocity: f64) -> NormalContact {
     let kt = if p.kt_to_kn { kn * 0.285714286 } else { kn };
     let gammat = if p.tangential_damping { gamman } else { 0.0 };
-    let damping = -gamman * normal_velocity;
-    let contact = kn * overlap;
-    let mut force = damping + contact;
-    if p.limit_force && force < 0.0 {
-        force = 0.0;
-    }
-    NormalContact {
-        force,
-        friction_normal_force: force,
-        stiffness: kn,
-        tangential_stiffness: kt,
-        damping: gamman,
-        tangential_damping: gammat,
-        branch: Branch::Elastic,
-    }
+    spring_contact(kn, kt, gamman, gammat, overlap, normal_velocity, p.limit_force)
 }
 
 impl NormalModel for Hooke {

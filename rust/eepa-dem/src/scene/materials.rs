@@ -5,7 +5,7 @@
 //! monomorphised over the resolved law (see `step::force`), so nothing is dispatched per contact.
 
 use eepa_law::contact::{Cohesion, SubModels};
-use eepa_law::native::{EdinburghNormal, EdinburghStiffness, Hertz, Hooke, HookeHysteresis, HookeStiffness};
+use eepa_law::native::{effective_youngs_modulus, EdinburghNormal, EdinburghStiffness, Hertz, Hooke, HookeHysteresis, HookeStiffness};
 use eepa_law::{FrictionLimit, HistoryValue, Law, Layout, Linear, NormalModel, NormalParams, PairParams, RollingModel, Shape, TangentialModel};
 
 use super::parse::on_off;
@@ -404,9 +404,7 @@ impl ResolvedGran {
             Ok(pairs
                 .iter()
                 .map(|&(i, j)| Hooke {
-                    // Y* exactly as for hertz (global_properties.cpp's one formula).
-                    effective_youngs_modulus: Hertz::from_materials(youngs[i - 1], poisson[i - 1], youngs[j - 1], poisson[j - 1], 0.5, true, false)
-                        .effective_youngs_modulus,
+                    effective_youngs_modulus: effective_youngs_modulus(youngs[i - 1], poisson[i - 1], youngs[j - 1], poisson[j - 1]),
                     log_restitution: at(&e, (i, j)).ln(),
                     characteristic_velocity: velocity,
                     kt_to_kn: spec.kt_to_kn,
