@@ -196,3 +196,51 @@ fn hooke_hysteresis_and_cohesion_errors_name_the_line_and_what_is_wrong() {
         &["in.deck:23: run:", "model hooke/hysteresis", "coefficientMaxElasticStiffness (k2max/kn) must be > 1, got 0.5"],
     );
 }
+
+/// Like [`fails_with`], with a two-triangle `plane.stl` next to the deck.
+fn fails_with_plane(deck: &str, expect: &[&str]) {
+    let dir = tempfile::tempdir().unwrap();
+    let stl = "solid p\nfacet normal 0 0 1\n outer loop\n  vertex -0.004 -0.004 0\n  vertex 0.004 -0.004 0\n  vertex 0.004 0.004 0\n endloop\nendfacet\n\
+facet normal 0 0 1\n outer loop\n  vertex -0.004 -0.004 0\n  vertex 0.004 0.004 0\n  vertex -0.004 0.004 0\n endloop\nendfacet\nendsolid p\n";
+    std::fs::write(dir.path().join("plane.stl"), stl).unwrap();
+    std::fs::write(dir.path().join("in.deck"), deck).unwrap();
+    let out = Command::cargo_bin("eepa-dem").unwrap().args(["-in", "in.deck", "-log", "none"]).current_dir(dir.path()).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "expected a deck error, stderr: {err}");
+    let line = err.lines().find(|l| l.starts_with("ERROR:")).unwrap_or_else(|| panic!("no error line: {err}"));
+    for e in expect {
+        assert!(line.contains(e), "'{line}' does not contain '{e}'");
+    }
+}
+
+#[test]
+fn mesh_options_check_timestep_and_mesh_dumps_name_their_errors() {
+    let hertz = "fix m1 all property/global youngsModulus peratomtype 5e7\nfix m2 all property/global poissonsRatio peratomtype 0.3\n\
+fix m3 all property/global coefficientRestitution peratomtypepair 1 0.6\nfix m4 all property/global coefficientFriction peratomtypepair 1 0.5\n\
+pair_style gran model hertz tangential history\npair_coeff * *\n";
+    let head = format!("{HEAD}{hertz}");
+    // HEAD and the materials are lines 1-17: the lines below start at 18.
+    fails_with_plane(&format!("{head}fix ts all check/timestep/gran 100 0.1\n"), &["in.deck:18: fix:", "not enough arguments"]);
+    fails_with_plane(&format!("{head}fix ts all check/timestep/gran 0 0.1 0.1\n"), &["in.deck:18:", "interval must be > 0"]);
+    fails_with_plane(&format!("{head}fix ts all check/timestep/gran 100 0.1 0.1 warn maybe\n"), &["in.deck:18:", "'yes' or 'no' after 'warn'"]);
+    fails_with_plane(&format!("{head}fix ts all check/timestep/gran 100 0.1 0.1 fast yes\n"), &["in.deck:18:", "unknown keyword 'fast'"]);
+    fails_with_plane(
+        &format!("{HEAD}{HOOKE}fix ts all check/timestep/gran 100 0.1 0.1\nrun 1\n"),
+        &["in.deck:20: run:", "defines youngsModulus and poissonsRatio"],
+    );
+    // error yes: a time step of 0.2 % of the Rayleigh time against a limit of 0.1 %.
+    fails_with_plane(
+        &format!("{head}create_atoms 1 single 0 0 0 units box\nset atom 1 diameter 0.001 density 2500\nfix ts all check/timestep/gran 10 0.001 0.5 error yes\nrun 20\n"),
+        &["in.deck:21: run:", "fix ts (check/timestep/gran) at step 10: time-step is", "% of rayleigh time"],
+    );
+    fails_with_plane(&format!("{head}fix belt all mesh/surface file plane.stl type 1 surface_vel v_a 0 0\n"), &["in.deck:18: fix:", "'surface_vel' with variables"]);
+    fails_with_plane(&format!("{head}fix belt all mesh/surface file plane.stl type 1 rotate axis 0 0 0 angle 30\n"), &["in.deck:18:", "illegal magnitude of rotation axis"]);
+    fails_with_plane(&format!("{head}fix belt all mesh/surface file plane.stl type 1 rotate axis 1 0 0 30 2\n"), &["in.deck:18:", "expecting keyword 'angle'"]);
+    fails_with_plane(
+        &format!("{head}fix belt all mesh/surface file plane.stl type 1 surface_vel 1 0 0\nfix mv all move/mesh mesh belt linear 0 0 1\n"),
+        &["in.deck:19: fix:", "has a 'surface_vel': it cannot move as well"],
+    );
+    fails_with_plane(&format!("{head}fix belt all mesh/surface file plane.stl type 1\ndump s all mesh/stl 100 mesh.stl\n"), &["in.deck:19: dump:", "filename like 'dump*.stl'"]);
+    fails_with_plane(&format!("{head}fix belt all mesh/surface file plane.stl type 1\ndump s all mesh/stl 100 m*.stl nope\n"), &["in.deck:19: dump:", "mesh 'nope'"]);
+    fails_with_plane(&format!("{head}fix belt all mesh/surface file plane.stl type 1\ndump s all mesh/stl 100 m*.stl binary\n"), &["in.deck:19: dump:", "'binary' is not supported"]);
+}

@@ -311,3 +311,80 @@ fn insert_pack_in_a_shrink_wrapped_box_inserts_the_same_spheres_as_liggghts() {
     let at = |step: u64| a.keys().filter(|k| k.0 == step).count();
     assert!(at(2500) == 60 && at(5000) > 60, "a top-up at step 2501 expected: {} and {} spheres", at(2500), at(5000));
 }
+
+/// A square insertion face (two triangles) at z = 0.06.
+const FACE: &str = "solid F\nfacet normal 0 0 1\n outer loop\n  vertex -0.02 -0.02 0.06\n  vertex 0.02 -0.02 0.06\n  vertex 0.02 0.02 0.06\n endloop\nendfacet\n\
+facet normal 0 0 1\n outer loop\n  vertex -0.02 -0.02 0.06\n  vertex 0.02 0.02 0.06\n  vertex -0.02 0.02 0.06\n endloop\nendfacet\nendsolid F\n";
+
+/// A Hertz deck in a shrink-wrapped box pouring through `face.stl` with `ins`.
+fn stream_deck(ins: &str, tail: &str) -> String {
+    format!(
+        "atom_style granular\natom_modify map array\nboundary m m m\nnewton off\ncommunicate single vel yes\nunits si\n\
+         region reg block -0.05 0.05 -0.05 0.05 -0.001 0.08 units box\ncreate_box 1 reg\nneighbor 0.002 bin\nneigh_modify delay 0\n\
+         fix m1 all property/global youngsModulus peratomtype 5.e6\nfix m2 all property/global poissonsRatio peratomtype 0.45\n\
+         fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5\nfix m4 all property/global coefficientFriction peratomtypepair 1 0.3\n\
+         pair_style gran model hertz tangential history\npair_coeff * *\ntimestep 0.00001\nfix gravi all gravity 9.81 vector 0.0 0.0 -1.0\n\
+         fix zwall all wall/gran model hertz tangential history primitive type 1 zplane 0.0\n\
+         fix pts1 all particletemplate/sphere 15485863 atom_type 1 density constant 2500 radius constant 0.0015\n\
+         fix pts2 all particletemplate/sphere 15485867 atom_type 1 density constant 2500 radius constant 0.0025\n\
+         fix pdd1 all particledistribution/discrete 32452843 2 pts1 0.3 pts2 0.7\nfix inface all mesh/surface file face.stl type 1\n\
+         group nve_group region reg\n{ins}\nfix integr nve_group nve/sphere\nthermo_modify lost ignore norm no\n{tail}"
+    )
+}
+
+/// insert/stream as LIGGGHTS 3.8 does it, bit for bit: the random points on the face (the
+/// mesh's stream) and along the extrusion (the fix's), the overlap check against the spheres
+/// near the extruded face, the frozen spheres moving with the velocity's part along the face
+/// normal, their release with the deck's velocity, and the second batch 1200 steps later.
+/// The velocity is tilted, so the frozen and the released velocity differ.
+#[test]
+fn insert_stream_inserts_freezes_and_releases_the_same_spheres_as_liggghts() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("face.stl"), FACE).unwrap();
+    let ins = "fix ins nve_group insert/stream seed 32452867 distributiontemplate pdd1 nparticles 300 \
+               vel constant 0.1 -0.3 -1.0 particlerate 20000 overlapcheck yes insertion_face inface extrude_length 0.012";
+    let deck = |file: &str| {
+        let fmt = "\"%d %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\"";
+        stream_deck(ins, &format!("dump d all custom 50 {file} id x y z vx vy vz fx fy fz omegax omegay omegaz\ndump_modify d format {fmt}\nrun 3000\n"))
+    };
+    run_liggghts(dir.path(), &deck("dump.liggghts"));
+    run_dem(dir.path(), &deck("dump.dem"));
+    let a = read_dump(&dir.path().join("dump.liggghts"));
+    let b = read_dump(&dir.path().join("dump.dem"));
+    assert_eq!(a.keys().collect::<Vec<_>>(), b.keys().collect::<Vec<_>>(), "different steps or atom IDs");
+    for (k, va) in &a {
+        assert_eq!(va, &b[k], "step {} atom {}", k.0, k.1);
+    }
+    // 240 spheres at step 1, 60 more at step 1201; frozen ones move with (0, 0, -1) only.
+    assert_eq!(b.keys().filter(|k| k.0 == 1150).count(), 240);
+    assert_eq!(b.keys().filter(|k| k.0 == 3000).count(), 300);
+    assert!(b.iter().any(|(k, v)| k.0 == 50 && v[3] == 0.0 && v[4] == 0.0 && v[5] == -1.0));
+    assert!(b.iter().any(|(k, v)| k.0 == 1000 && v[3] != 0.0));
+}
+
+#[test]
+fn insert_stream_errors_name_file_line_and_reason() {
+    let bad = |ins: &str, tail: &str, expect: &[&str]| {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("face.stl"), FACE).unwrap();
+        std::fs::write(dir.path().join("in.bad"), stream_deck(ins, tail)).unwrap();
+        let out = assert_cmd::Command::cargo_bin("eepa-dem").unwrap().args(["-in", "in.bad", "-log", "none"]).current_dir(dir.path()).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{err}");
+        for e in expect {
+            assert!(err.contains(e), "'{err}' lacks '{e}'");
+        }
+    };
+    let base = "fix ins nve_group insert/stream seed 32452867 distributiontemplate pdd1 nparticles 30 vel constant 0 0 -1 particlerate 2000";
+    bad(&format!("{base} insertion_face nope extrude_length 0.012"), "", &["in.bad:25: fix:", "could not find fix mesh/surface id", "'nope'"]);
+    bad(&format!("{base} insertion_face inface region reg"), "", &["in.bad:25:", "unknown keyword or wrong keyword order: 'region'"]);
+    bad(&format!("{base} insertion_face inface extrude_length 0.012 nparticles 3"), "", &["in.bad:25:", "wrong keyword order: 'nparticles'"]);
+    bad(&format!("{base} insertion_face inface extrude_length -1"), "", &["in.bad:25:", "invalid extrude_length"]);
+    bad(&format!("{base} overlapcheck yes"), "", &["in.bad:25: fix:", "must define an insertion face"]);
+    bad(&format!("{base} insertion_face inface"), "run 1\n", &["in.bad:28: run:", "must define either 'insert_every' or 'extrude_length'"]);
+    bad(&format!("{base} insert_every 100 insertion_face inface extrude_length 0.012"), "run 1\n", &["in.bad:28: run:", "must not provide both"]);
+    bad(&format!("{base} insertion_face inface extrude_length 0.005"), "run 1\n", &["in.bad:28: run:", "'extrude_length' is too small"]);
+    bad(&format!("{base} all_in yes insertion_face inface extrude_length 0.012"), "run 1\n", &["in.bad:28: run:", "mesh/surface/planar"]);
+    let sideways = base.replace("vel constant 0 0 -1", "vel constant 1 0 0");
+    bad(&format!("{sideways} insertion_face inface extrude_length 0.012"), "run 1\n", &["in.bad:28: run:", "projected on face normal is < 1e-3"]);
+}

@@ -87,18 +87,61 @@ fn new_models_runs_to_its_end() {
     runs_to_its_end("contactModels", "in.newModels", 50000);
 }
 
+#[test]
+fn mesh_gran_runs_to_its_end() {
+    runs_to_its_end("meshGran", "in.meshGran", 40000);
+}
+
+#[test]
+fn conveyor_runs_to_its_end() {
+    runs_to_its_end("conveyor", "in.conveyor", 140000);
+}
+
+#[test]
+fn insert_stream_runs_to_its_end() {
+    runs_to_its_end("insert_stream", "in.insert_stream", 100001);
+}
+
+/// in.insert_stream_reset_timestep reads the restart in.insert_stream writes (eepa-dem's own
+/// format here), renumbers the steps and pours on. LIGGGHTS' insert/stream reads the
+/// velocity of its frozen spheres uninitialised at that `reset_timestep` (before the new
+/// fix's first set-up), so they stop where they are until released; at step 70000 the next
+/// batch, frozen and moving at 2 m/s, is pushed through them (LIGGGHTS carries on through
+/// overlaps larger than a radius: its kinetic energy of rotation jumps 90-fold by step
+/// 73000). eepa-dem follows LIGGGHTS there, thermo for thermo to step 69000, and then stops
+/// with its unstable-run error naming the pair.
+#[test]
+fn insert_stream_reset_timestep_follows_liggghts_until_its_frozen_spheres_pass_through_each_other() {
+    let dir = tutorial("insert_stream");
+    let out = eepa_dem(dir.path(), "in.insert_stream");
+    assert!(out.status.success(), "in.insert_stream: {}", String::from_utf8_lossy(&out.stderr));
+    let out = eepa_dem(dir.path(), "in.insert_stream_reset_timestep");
+    let err = String::from_utf8_lossy(&out.stderr);
+    let line = err.lines().find(|l| l.starts_with("ERROR:")).unwrap_or_else(|| panic!("no error line in {err}"));
+    assert!(
+        line.contains("in.insert_stream_reset_timestep:65: run: unstable run at step 70000") && line.contains("overlaps by"),
+        "{line}"
+    );
+    let log = std::fs::read_to_string(dir.path().join("log.dem")).unwrap();
+    // LIGGGHTS' own thermo rows at the restart and at 69000 (step atoms ke c_1 vol).
+    for row in ["50000 1200 2182.3925 0.0032838553", "50001 1200 2148.7748 0.0032839639", "69000 1200 3344.54"] {
+        let words: Vec<&str> = row.split_whitespace().collect();
+        assert!(
+            log.lines().any(|l| { let w: Vec<&str> = l.split_whitespace().collect(); w.len() >= words.len() && words.iter().zip(&w).all(|(a, b)| b.starts_with(a)) }),
+            "no thermo row {row} in the log"
+        );
+    }
+}
+
 /// The decks eepa-dem does not run yet, each with the line it stops at and what it says.
 #[test]
 fn decks_not_supported_yet_stop_at_their_first_unsupported_line() {
     for (folder, deck, at, what) in [
         ("packing", "in.packing", "in.packing:82: variable:", "variable style 'atom' is not supported"),
-        ("insert_stream", "in.insert_stream", "in.insert_stream:43: fix:", "fix style 'insert/stream' is not supported"),
-        // It reads the LIGGGHTS restart file in.insert_stream writes.
+        // Without in.insert_stream's restart file first.
         ("insert_stream", "in.insert_stream_reset_timestep", "in.insert_stream_reset_timestep:13: read_restart:", "Cannot open restart file post/liggghts.restart"),
-        ("meshGran", "in.meshGran", "in.meshGran:34: fix:", "fix mesh/surface keyword 'rotate' is not supported"),
-        ("movingMeshGran", "in.movingMeshGran", "in.movingMeshGran:42: fix:", "fix mesh/surface keyword 'rotate' is not supported"),
+        ("movingMeshGran", "in.movingMeshGran", "in.movingMeshGran:85: fix:", "move/mesh style 'rotate' is not supported"),
         ("chute_wear", "in.chute_wear", "in.chute_wear:36: fix:", "fix mesh/surface/stress keyword 'wear' is not supported"),
-        ("conveyor", "in.conveyor", "in.conveyor:33: fix:", "fix mesh/surface keyword 'surface_vel' is not supported"),
     ] {
         let dir = tutorial(folder);
         let out = eepa_dem(dir.path(), deck);

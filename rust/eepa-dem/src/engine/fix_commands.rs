@@ -59,14 +59,16 @@ impl Engine {
                 }
                 Box::new(d)
             }
-            "insert/rate/region" | "insert/pack" => {
+            "insert/rate/region" | "insert/pack" | "insert/stream" => {
                 self.scene.domain()?;
                 let fixes = &self.fixes;
                 let dist = |did: &str| fixes.iter().find(|f| f.id() == did).and_then(|f| f.as_any().downcast_ref::<ParticleDistribution>()).cloned();
                 let scene = &self.scene;
-                Box::new(Insert::parse(id, style, groupbit, rest, self.step, dist, |r| scene.region(r).is_ok())?)
+                let (region, mesh) = (|r: &str| scene.region(r).is_ok(), |m: &str| scene.mesh_index(m).is_some());
+                Box::new(Insert::parse(id, style, groupbit, rest, self.step, self.settings.dt, dist, region, mesh)?)
             }
             "print" => Box::new(FixPrint::parse(id, rest)?),
+            "check/timestep/gran" => Box::new(crate::step::fixes::check_timestep::CheckTimestep::parse(id, groupbit, rest)?),
             "ave/time" => {
                 let check = |v: &str| -> Result<(), String> {
                     let body = &v[2..];
@@ -89,6 +91,7 @@ impl Engine {
         if let Some(k) = self.restart_states.iter().position(|s| s.id == id && s.style == style) {
             let saved = self.restart_states.remove(k);
             fix.load_state(&saved.data, &mut self.scene).map_err(|e| format!("fix {id}: restart data: {e}"))?;
+            fix.after_restart(&self.scene, self.step, self.settings.dt);
             self.out.line(&format!("Resetting global state of Fix {id} Style {style} from restart file info"));
         }
         match existing {
@@ -158,8 +161,11 @@ impl Engine {
         let mut i = 2;
         let mut wall_type = None;
         let mut precision = None;
-        let mut ops: Vec<(&str, [f64; 3])> = Vec::new();
+        // The load-time operations, in deck order: move (dx, dy, dz), scale (s), rotate (axis,
+        // angle in degrees).
+        let mut ops: Vec<(&str, [f64; 4])> = Vec::new();
         let mut reference_point = None;
+        let mut surface_vel = None;
         let stress = style == "mesh/surface/stress";
         while i < args.len() {
             match args[i].as_str() {
@@ -180,14 +186,41 @@ impl Engine {
                     i += 2;
                 }
                 "move" => {
-                    ops.push(("move", vec3(args, i + 1, "move")?));
+                    let d = vec3(args, i + 1, "move")?;
+                    ops.push(("move", [d[0], d[1], d[2], 0.0]));
                     i += 4;
                 }
                 "scale" => {
                     let s = number(arg(args, i + 1, "scale S")?, "scale")?;
-                    ops.push(("scale", [s, 0.0, 0.0]));
+                    ops.push(("scale", [s, 0.0, 0.0, 0.0]));
                     i += 2;
                 }
+                "rotate" => {
+                    if args.len() < i + 7 {
+                        return Err("'rotate' needs 'axis X Y Z angle DEGREES'".into());
+                    }
+                    if args[i + 1] != "axis" {
+                        return Err("expecting keyword 'axis' after keyword 'rotate'".into());
+                    }
+                    if args[i + 5] != "angle" {
+                        return Err("expecting keyword 'angle' after axis definition".into());
+                    }
+                    let axis = vec3(args, i + 2, "rotate axis")?;
+                    if (axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]).sqrt() < 1e-5 {
+                        return Err("illegal magnitude of rotation axis".into());
+                    }
+                    let angle = number(&args[i + 6], "rotate angle")?;
+                    ops.push(("rotate", [axis[0], axis[1], axis[2], angle]));
+                    i += 7;
+                }
+                "surface_vel" => {
+                    if args[i + 1..].iter().take(3).any(|w| w.starts_with("v_")) {
+                        return Err("'surface_vel' with variables (v_NAME) is not supported; give constant velocities".into());
+                    }
+                    surface_vel = Some(vec3(args, i + 1, "surface_vel")?);
+                    i += 4;
+                }
+                "surface_ang_vel" => return Err("fix mesh/surface keyword 'surface_ang_vel' is not supported".into()),
                 "reference_point" if stress => {
                     reference_point = Some(vec3(args, i + 1, "reference_point")?);
                     i += 4;
@@ -213,11 +246,16 @@ impl Engine {
         }
         for (op, v) in ops {
             match op {
-                "move" => mesh.translate_at_load(v),
+                "move" => mesh.translate_at_load([v[0], v[1], v[2]]),
+                "rotate" => mesh.rotate_at_load([v[0], v[1], v[2]], v[3]),
                 _ => mesh.scale(v[0]),
             }
         }
+        mesh.refresh_surface();
         mesh.build_topology();
+        if let Some(v) = surface_vel {
+            mesh.set_surface_velocity(v);
+        }
         mesh.stress = stress;
         if let Some(p) = reference_point {
             mesh.reference_point = p;
@@ -239,6 +277,9 @@ impl Engine {
         let mesh_id = args[1].clone();
         if self.scene.mesh_index(&mesh_id).is_none() {
             return Err(format!("mesh fix '{mesh_id}' does not exist"));
+        }
+        if self.scene.mesh_index(&mesh_id).is_some_and(|k| self.scene.meshes[k].surface_velocity.is_some()) {
+            return Err(format!("mesh '{mesh_id}' has a 'surface_vel': it cannot move as well (LIGGGHTS: the mesh property 'v' exists already)"));
         }
         if self.fixes.iter().any(|f| f.as_any().downcast_ref::<MoveMesh>().is_some_and(|m| m.mesh_id == mesh_id && m.id != id)) {
             return Err(format!("mesh '{mesh_id}' is moved by another move/mesh fix already (only one is supported)"));

@@ -50,7 +50,19 @@ impl Engine {
             return Err(format!("dump '{}' exists already", args[0]));
         }
         let groupbit = self.groupbit(arg(args, 1, "dump ID group style N file columns")?)?;
-        let d = DumpCustom::parse(args, groupbit)?;
+        let mut d = DumpCustom::parse(args, groupbit)?;
+        if d.style == crate::output::dump::DumpStyle::MeshStl {
+            if d.names.is_empty() {
+                // Every mesh fix defined so far (LIGGGHTS: the fixes of style mesh/surface*).
+                d.names = self.scene.meshes.iter().map(|m| m.fix_id.clone()).collect();
+                if d.names.is_empty() {
+                    self.out.warning("Dump mesh/stl cannot find any fix of type 'mesh/surface' to dump");
+                }
+            }
+            if let Some(m) = d.names.iter().find(|m| self.scene.mesh_index(m).is_none()) {
+                return Err(format!("Illegal dump mesh/stl command, unknown keyword or mesh '{m}'"));
+            }
+        }
         for (cid, col) in d.compute_columns() {
             let c = self.computes.iter().find(|c| c.id() == cid).ok_or_else(|| format!("Could not find dump custom compute ID '{cid}'"))?;
             match (c.peratom_columns(), col) {

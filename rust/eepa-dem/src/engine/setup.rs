@@ -165,7 +165,7 @@ impl Engine {
         }
         let (new, old) = (new as u64, self.step);
         for f in self.fixes.iter_mut() {
-            f.reset_timestep(new, old)?;
+            f.reset_timestep(new, old, &self.scene)?;
         }
         // LIGGGHTS' atime is the time at atimestep = the current step (a run ends with
         // Update::update_time), then moves by the steps the numbering moved.

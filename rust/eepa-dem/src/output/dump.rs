@@ -58,6 +58,8 @@ pub enum DumpStyle {
     Custom,
     /// custom/vtk, legacy `.vtk` (false) or XML `.vtp` (true).
     Vtk { xml: bool },
+    /// `mesh/stl`: the meshes (mesh fix IDs in `names`) as one ASCII STL file per snapshot.
+    MeshStl,
 }
 
 pub struct DumpCustom {
@@ -81,8 +83,8 @@ pub struct DumpCustom {
 impl DumpCustom {
     /// `dump ID group custom|custom/vtk N file columns...` (arguments after `dump`).
     pub fn parse(args: &[String], groupbit: u32) -> Result<DumpCustom, String> {
-        if args.len() < 6 {
-            return Err("expected 'dump ID group custom|custom/vtk N file column...'".into());
+        if args.len() < 6 && !(args.len() == 5 && args[2] == "mesh/stl") {
+            return Err("expected 'dump ID group custom|custom/vtk N file column...' or 'dump ID group mesh/stl N file [mesh IDs]'".into());
         }
         let path = args[4].clone();
         let style = match args[2].as_str() {
@@ -97,9 +99,38 @@ impl DumpCustom {
                 };
                 DumpStyle::Vtk { xml }
             }
-            other => return Err(format!("dump style '{other}' is not supported (custom, custom/vtk)")),
+            "mesh/stl" => DumpStyle::MeshStl,
+            other => return Err(format!("dump style '{other}' is not supported (custom, custom/vtk, mesh/stl)")),
         };
         let every = crate::scene::parse::positive(&args[3], "dump interval")? as u64;
+        if style == DumpStyle::MeshStl {
+            if !path.contains('*') {
+                return Err("You should use a filename like 'dump*.stl' for the 'mesh/stl' command to produce one file per time-step".into());
+            }
+            let mut meshes = Vec::new();
+            for w in &args[5..] {
+                match w.as_str() {
+                    // One process: local, ghost-free.
+                    "all" | "local" => {}
+                    "binary" | "region" | "ghost" => return Err(format!("dump mesh/stl keyword '{w}' is not supported")),
+                    id => meshes.push(id.to_string()),
+                }
+            }
+            return Ok(DumpCustom {
+                id: args[0].clone(),
+                groupbit,
+                style,
+                every,
+                path,
+                names: meshes,
+                columns: Vec::new(),
+                formats: None,
+                sort_id: false,
+                first: false,
+                file: None,
+                last_step: None,
+            });
+        }
         let columns = args[5..].iter().map(|c| Column::parse(c)).collect::<Result<Vec<_>, _>>()?;
         let file = match style {
             DumpStyle::Custom => {
@@ -108,6 +139,7 @@ impl DumpCustom {
                 }
                 Some(BufWriter::new(File::create(&path).map_err(|e| format!("cannot open dump file '{path}': {e}"))?))
             }
+            DumpStyle::MeshStl => None,
             DumpStyle::Vtk { .. } => {
                 if columns.is_empty() {
                     return Err("No dump custom/vtk arguments specified".into());
@@ -189,6 +221,9 @@ impl DumpCustom {
     /// order of [`DumpCustom::compute_columns`].
     pub fn write(&mut self, scene: &Scene, step: u64, computed: &[Vec<f64>]) -> Result<(), String> {
         self.last_step = Some(step);
+        if self.style == DumpStyle::MeshStl {
+            return self.write_stl(scene, step);
+        }
         let p = &scene.particles;
         let mut members: Vec<usize> = (0..p.len()).filter(|&i| p.mask[i] & self.groupbit != 0).collect();
         if self.sort_id {
@@ -211,7 +246,27 @@ impl DumpCustom {
         match self.style {
             DumpStyle::Custom => self.write_text(scene, step, &table),
             DumpStyle::Vtk { xml } => self.write_vtk(scene, step, &table, xml),
+            DumpStyle::MeshStl => Ok(()),
         }
+    }
+
+    /// DumpMeshSTL: every triangle's normal and nodes with `%g`, mesh by mesh.
+    fn write_stl(&mut self, scene: &Scene, step: u64) -> Result<(), String> {
+        let g = |v: f64| eepa_deck::format_g(v, 6);
+        let mut text = String::from("solid LIGGGHTS_STL_EXPORT\n");
+        for id in &self.names {
+            let k = scene.mesh_index(id).ok_or_else(|| format!("dump {}: mesh fix '{id}' is gone", self.id))?;
+            for t in &scene.meshes[k].tris {
+                let n = t.normal;
+                text.push_str(&format!("  facet normal {} {} {}\n    outer loop\n", g(n[0]), g(n[1]), g(n[2])));
+                for v in &t.node {
+                    text.push_str(&format!("      vertex {} {} {}\n", g(v[0]), g(v[1]), g(v[2])));
+                }
+                text.push_str("    endloop\n  endfacet\n");
+            }
+        }
+        text.push_str("endsolid LIGGGHTS_STL_EXPORT\n");
+        write_whole(&self.path.replacen('*', &step.to_string(), 1), &text)
     }
 
     fn write_text(&mut self, scene: &Scene, step: u64, table: &[Vec<f64>]) -> Result<(), String> {

@@ -2,8 +2,8 @@
 //! [move x y z] [reference_point x y z]` (ASCII STL), with LIGGGHTS' geometry:
 //!
 //! - per-triangle edge vectors, lengths, normal, edge normals and obtuse corner as
-//!   surface_mesh_I.h computes them at import (translation does not change them; scaling
-//!   scales the lengths only);
+//!   surface_mesh_I.h computes them from the nodes after the load-time `move` and `scale`
+//!   (dividing as LIGGGHTS does, by multiplying with the inverse);
 //! - mesh topology: an edge shared by two triangles is active on one of them only (the higher
 //!   ID), or on neither when they are coplanar; a corner is active on one triangle only (the
 //!   highest ID around it), and on none when two of its edges are colinear or none is active;
@@ -14,6 +14,11 @@
 //!   torque 4–6 about the reference point, reference point 7–9, which moves with the mesh.
 
 use eepa_law::Vec3;
+
+use crate::scene::random::RanPark;
+
+/// The seed of every mesh's random stream (multi_node_mesh_I.h).
+const MESH_SEED: i32 = 179424799;
 
 /// LIGGGHTS' SMALL_TRIMESH.
 const SMALL: f64 = 1e-10;
@@ -41,8 +46,11 @@ fn mag(a: Vec3) -> f64 {
     (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt()
 }
 #[inline(always)]
+/// LIGGGHTS' vectorScalarDiv3D: a multiplication by 1/s, which rounds differently from a
+/// division (a unit normal can come out 1 − 2⁻⁵³ long).
 fn div(a: Vec3, s: f64) -> Vec3 {
-    [a[0] / s, a[1] / s, a[2] / s]
+    let inv = 1.0 / s;
+    [inv * a[0], inv * a[1], inv * a[2]]
 }
 
 /// One triangle and the quantities LIGGGHTS keeps for it.
@@ -177,6 +185,11 @@ pub struct Mesh {
     torque_old: Vec3,
     /// `force`/`torque` are complete for this step (after final_integrate).
     updated: bool,
+    /// `surface_vel`: each triangle's node velocity, m/s (the nodes do not move).
+    pub surface_velocity: Option<Vec<Vec3>>,
+    /// The mesh's own random stream (MultiNodeMesh::random_, seeded 179424799 for every
+    /// mesh), from which an insertion face draws its random points.
+    pub random: RanPark,
 }
 
 impl Mesh {
@@ -240,6 +253,8 @@ impl Mesh {
             force_old: [0.0; 3],
             torque_old: [0.0; 3],
             updated: false,
+            surface_velocity: None,
+            random: RanPark::new(MESH_SEED),
         })
     }
 
@@ -263,6 +278,35 @@ impl Mesh {
         }
     }
 
+    /// `rotate axis X Y Z angle A` at load time (FixMesh::rotateMesh): about the axis through
+    /// the origin by A degrees, with LIGGGHTS' π (3.14159265) and its quaternion products.
+    pub fn rotate_at_load(&mut self, axis: Vec3, degrees: f64) {
+        let phi = degrees * 3.14159265 / 180.0;
+        let unit = div(axis, mag(axis));
+        let (c, s) = ((phi * 0.5).cos(), (phi * 0.5).sin());
+        let q = [c, unit[0] * s, unit[1] * s, unit[2] * s];
+        let conj = [q[0], -q[1], -q[2], -q[3]];
+        // MathExtra::quatquat.
+        let mul = |a: [f64; 4], b: [f64; 4]| -> [f64; 4] {
+            [
+                a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
+                a[0] * b[1] + b[0] * a[1] + a[2] * b[3] - a[3] * b[2],
+                a[0] * b[2] + b[0] * a[2] + a[3] * b[1] - a[1] * b[3],
+                a[0] * b[3] + b[0] * a[3] + a[1] * b[2] - a[2] * b[1],
+            ]
+        };
+        for t in &mut self.tris {
+            let mut center = [0.0; 3];
+            for n in &mut t.node {
+                let r = mul(mul(q, [0.0, n[0], n[1], n[2]]), conj);
+                *n = [r[1], r[2], r[3]];
+                center = [n[0] + center[0], n[1] + center[1], n[2] + center[2]];
+            }
+            // The bounding radius is a rotation's invariant: LIGGGHTS keeps it.
+            t.center = div(center, 3.0);
+        }
+    }
+
     /// `scale s` at load time.
     pub fn scale(&mut self, s: f64) {
         for t in &mut self.tris {
@@ -273,6 +317,20 @@ impl Mesh {
                 *l *= s;
             }
             t.recompute_bounds();
+        }
+    }
+
+    /// Edge vectors and lengths, normals, edge normals and obtuse corners again from the
+    /// nodes, after the load-time `move`/`scale` (LIGGGHTS' initial set-up recalculates them,
+    /// SurfaceMesh::recalcLocalSurfProperties; the centres keep what the operations made).
+    pub fn refresh_surface(&mut self) {
+        for t in &mut self.tris {
+            let fresh = Triangle::new(t.node, t.line);
+            t.edge_vec = fresh.edge_vec;
+            t.edge_len = fresh.edge_len;
+            t.normal = fresh.normal;
+            t.edge_norm = fresh.edge_norm;
+            t.obtuse = fresh.obtuse;
         }
     }
 
@@ -553,13 +611,96 @@ impl Mesh {
         dist(p, tri.node[k], delta)
     }
 
-    /// Velocity of the mesh at a point with barycentric coordinates `bary`, m/s, as LIGGGHTS
-    /// interpolates the node velocities.
-    pub fn velocity_at(&self, bary: [f64; 3]) -> Vec3 {
-        match self.velocity {
-            None => [0.0; 3],
-            Some(v) => [0, 1, 2].map(|i| bary[0] * v[i] + bary[1] * v[i] + bary[2] * v[i]),
+    /// Velocity of the mesh at a point of triangle `t` with barycentric coordinates `bary`,
+    /// m/s, as LIGGGHTS interpolates the node velocities.
+    pub fn velocity_at(&self, t: usize, bary: [f64; 3]) -> Vec3 {
+        let v = match (self.velocity, &self.surface_velocity) {
+            (Some(v), _) => v,
+            (None, Some(per_tri)) => per_tri[t],
+            (None, None) => return [0.0; 3],
+        };
+        [0, 1, 2].map(|i| bary[0] * v[i] + bary[1] * v[i] + bary[2] * v[i])
+    }
+
+    /// `surface_vel VX VY VZ` (FixMeshSurface::setVel): every node of a triangle moves with the
+    /// velocity's part in the triangle's plane, scaled back to the full speed; the nodes stay.
+    pub fn set_surface_velocity(&mut self, v: Vec3) {
+        let speed = mag(v);
+        self.surface_velocity = Some(
+            self.tris
+                .iter()
+                .map(|t| {
+                    let along = dot(v, t.normal);
+                    let tangential = sub(v, [t.normal[0] * along, t.normal[1] * along, t.normal[2] * along]);
+                    if mag(tangential) > 0.0 {
+                        let unit = div(tangential, mag(tangential));
+                        [unit[0] * speed, unit[1] * speed, unit[2] * speed]
+                    } else {
+                        tangential
+                    }
+                })
+                .collect(),
+        );
+    }
+
+    /// Whether every triangle lies in the plane of its neighbours (SurfaceMesh::isPlanar, the
+    /// test an insertion face must pass).
+    pub fn is_planar(&self) -> bool {
+        self.tris.iter().all(|t| t.neighbours.iter().all(|&j| dot(t.normal, self.tris[j].normal).abs() > CURVATURE))
+    }
+
+    /// A random point on the mesh (TriMesh::generateRandomOwnedGhost): a triangle by area
+    /// from the mesh's stream, then barycentric coordinates uniform on it.
+    pub fn random_point(&mut self) -> Vec3 {
+        // SurfaceMesh keeps the areas accumulated in triangle order; the total is the last.
+        let mut acc = Vec::with_capacity(self.tris.len());
+        let mut sum = 0.0;
+        for t in &self.tris {
+            sum += t.area();
+            acc.push(sum);
         }
+        let r = self.random.uniform() * sum;
+        let chosen = search_by_area(&acc, r, 0, acc.len() - 1);
+        let (u, v) = loop {
+            let u = self.random.uniform();
+            let v = self.random.uniform();
+            if u + v <= 1.0 {
+                break (u, v);
+            }
+        };
+        let (b0, b1, b2) = (1.0 - u - v, v, u);
+        let n = &self.tris[chosen].node;
+        [0, 1, 2].map(|d| b0 * n[0][d] + b1 * n[1][d] + b2 * n[2][d])
+    }
+
+    /// Whether `p` lies on a triangle, within round-off (SurfaceMesh::isOnSurface with
+    /// TriMesh::isInElement).
+    pub fn is_on_surface(&self, p: Vec3) -> bool {
+        self.tris.iter().any(|t| {
+            let v0 = sub(t.node[2], t.node[0]);
+            let v1 = sub(t.node[1], t.node[0]);
+            let v2 = sub(p, t.node[0]);
+            let (d00, d01, d02, d11, d12) = (dot(v0, v0), dot(v0, v1), dot(v0, v2), dot(v1, v1), dot(v1, v2));
+            let inv = 1.0 / (d00 * d11 - d01 * d01);
+            let u = (d11 * d02 - d01 * d12) * inv;
+            let v = (d00 * d12 - d01 * d02) * inv;
+            u > -SMALL && v > -SMALL && u + v < 1.0 + SMALL
+        })
+    }
+
+    /// The bounding box of the nodes, m.
+    pub fn bounds(&self) -> (Vec3, Vec3) {
+        let mut lo = [f64::INFINITY; 3];
+        let mut hi = [f64::NEG_INFINITY; 3];
+        for t in &self.tris {
+            for n in &t.node {
+                for d in 0..3 {
+                    lo[d] = lo[d].min(n[d]);
+                    hi[d] = hi[d].max(n[d]);
+                }
+            }
+        }
+        (lo, hi)
     }
 
     /// Whether any node moved more than half the skin since the last neighbour build.
@@ -670,6 +811,27 @@ impl Mesh {
 }
 
 /// LIGGGHTS' compDouble.
+/// SurfaceMesh::searchElementByAreaAcc: the triangle whose accumulated-area interval holds
+/// `area`, by bisection.
+fn search_by_area(acc: &[f64], area: f64, lo: usize, hi: usize) -> usize {
+    if (lo < 1 || area > acc[lo - 1]) && area <= acc[lo] {
+        return lo;
+    }
+    if (hi < 1 || area > acc[hi - 1]) && area <= acc[hi] {
+        return hi;
+    }
+    let mid = (lo + hi) / 2;
+    if mid == lo || mid == hi {
+        // Only reachable through round-off at an interval's end; LIGGGHTS recurses forever.
+        return if area > acc[mid] { hi } else { lo };
+    }
+    if area > acc[mid] {
+        search_by_area(acc, area, mid, hi)
+    } else {
+        search_by_area(acc, area, lo, mid)
+    }
+}
+
 fn comp_double(a: f64, b: f64, prec: f64) -> bool {
     if a == b {
         return true;

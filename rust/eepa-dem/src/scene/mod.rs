@@ -59,6 +59,9 @@ impl Boundary {
     }
 }
 
+/// Domain.cpp's SMALL: shrink-wrapped sides stand this fraction of the box beyond the atoms.
+const SMALL: f64 = 1e-4;
+
 /// The simulation box.
 #[derive(Clone, Debug)]
 pub struct Domain {
@@ -104,23 +107,32 @@ impl Domain {
         Some(order)
     }
 
-    /// Shrink-wrap the `s`/`m` sides to the particles (Domain::reset_box).
-    pub fn reset(&mut self, x: &[Vec3]) {
+    /// Shrink-wrap the `s`/`m` sides to the particles and the mesh nodes (Domain::reset_box
+    /// with FixMesh::box_extent), one ten-thousandth of the box as created beyond them
+    /// (Domain::small); an `m` side stays at least where it was created.
+    pub fn reset(&mut self, x: &[Vec3], meshes: &[mesh::Mesh]) {
+        let mut lo = [f64::INFINITY; 3];
+        let mut hi = [f64::NEG_INFINITY; 3];
+        for p in x.iter().chain(meshes.iter().flat_map(|m| m.tris.iter().flat_map(|t| t.node.iter()))) {
+            for d in 0..3 {
+                lo[d] = lo[d].min(p[d]);
+                hi[d] = hi[d].max(p[d]);
+            }
+        }
         for d in 0..3 {
-            if self.boundary[d].iter().all(|&b| b == Boundary::Fixed) || x.is_empty() {
+            if self.boundary[d].iter().all(|&b| b == Boundary::Fixed) || lo[d] > hi[d] {
                 continue;
             }
-            let lo = x.iter().map(|p| p[d]).fold(f64::INFINITY, f64::min);
-            let hi = x.iter().map(|p| p[d]).fold(f64::NEG_INFINITY, f64::max);
+            let small = SMALL * (self.hi_initial[d] - self.lo_initial[d]);
             match self.boundary[d][0] {
                 Boundary::Fixed => {}
-                Boundary::Shrink => self.lo[d] = lo,
-                Boundary::ShrinkMin => self.lo[d] = lo.min(self.lo_initial[d]),
+                Boundary::Shrink => self.lo[d] = lo[d] - small,
+                Boundary::ShrinkMin => self.lo[d] = (lo[d] - small).min(self.lo_initial[d]),
             }
             match self.boundary[d][1] {
                 Boundary::Fixed => {}
-                Boundary::Shrink => self.hi[d] = hi,
-                Boundary::ShrinkMin => self.hi[d] = hi.max(self.hi_initial[d]),
+                Boundary::Shrink => self.hi[d] = hi[d] + small,
+                Boundary::ShrinkMin => self.hi[d] = (hi[d] + small).max(self.hi_initial[d]),
             }
         }
     }

@@ -217,7 +217,10 @@ pub fn read(path: &str) -> Result<Restored, String> {
     let time_origin_step = r.u64()?;
     let dt = r.f64()?;
     let (sort_every, sort_binsize, next_sort) = (r.u64()?, r.f64()?, r.u64()?);
-    let (lo, hi, lo_initial, hi_initial) = (r.vec3()?, r.vec3()?, r.vec3()?, r.vec3()?);
+    // The box as created is kept in the file, but LIGGGHTS' read_restart takes the box it
+    // reads as the new one as created (Domain::set_initial_box): it bounds the `m` sides and
+    // sets the shrink-wrap margin.
+    let (lo, hi, _lo_initial, _hi_initial) = (r.vec3()?, r.vec3()?, r.vec3()?, r.vec3()?);
     let mut boundary = [[Boundary::Fixed; 2]; 3];
     for side in boundary.iter_mut().flatten() {
         *side = boundary_of(r.u8()?)?;
@@ -278,7 +281,7 @@ pub fn read(path: &str) -> Result<Restored, String> {
         sort_every,
         sort_binsize,
         next_sort,
-        domain: Domain { lo, hi, lo_initial, hi_initial, boundary, ntypes },
+        domain: Domain { lo, hi, lo_initial: lo, hi_initial: hi, boundary, ntypes },
         groups,
         particles: p,
         stride,

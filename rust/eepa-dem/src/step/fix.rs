@@ -103,6 +103,9 @@ pub trait Fix: Any {
     fn load_state(&mut self, _data: &[u8], _scene: &mut Scene) -> Result<(), String> {
         Ok(())
     }
+    /// Right after [`Fix::load_state`], at the fix's definition: the step and time step
+    /// now (LIGGGHTS' post_create while a restart is in progress).
+    fn after_restart(&mut self, _scene: &Scene, _step: u64, _dt: f64) {}
     /// Largest radius of the particles this fix will insert, m (LIGGGHTS' `Fix::max_rad`:
     /// the pair style's neighbour cutoff counts future particles).
     fn insertion_radius(&self) -> f64 {
@@ -110,7 +113,7 @@ pub trait Fix: Any {
     }
     /// `reset_timestep`: the step number changed from `old` to `new` (LIGGGHTS'
     /// `Fix::reset_timestep`); an error stops the command.
-    fn reset_timestep(&mut self, _new: u64, _old: u64) -> Result<(), String> {
+    fn reset_timestep(&mut self, _new: u64, _old: u64, _scene: &Scene) -> Result<(), String> {
         Ok(())
     }
     /// Particles were removed or reordered: `kept[new] = old` index.

@@ -256,7 +256,7 @@ fn rebuild(w: &mut World, when: Sort) -> Result<(), String> {
     }
     let order = match w.scene.domain.as_mut() {
         Some(d) => {
-            d.reset(&w.scene.particles.x);
+            d.reset(&w.scene.particles.x, &w.scene.meshes);
             d.exchange_order(&w.scene.particles.x)
         }
         None => None,

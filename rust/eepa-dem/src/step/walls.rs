@@ -125,7 +125,7 @@ pub fn mesh_wall<K: ContactKernel, T: Tally<K>>(
                 s
             }
         };
-        let v_wall = mesh.velocity_at(tc.bary);
+        let v_wall = mesh.velocity_at(t, tc.bary);
         let to_centre = [-tc.delta[0], -tc.delta[1], -tc.delta[2]];
         let kin = eepa_law::contact::wall_kinematics(to_centre, -tc.gap, p.radius[i], p.v[i], v_wall, p.omega[i]);
         let h = &mut contacts[i][slot].history[..stride];

@@ -193,7 +193,7 @@ impl Fix for FixAveTime {
         Ok(())
     }
     /// FixAveTime::reset_timestep.
-    fn reset_timestep(&mut self, new: u64, _old: u64) -> Result<(), String> {
+    fn reset_timestep(&mut self, new: u64, _old: u64, _scene: &Scene) -> Result<(), String> {
         if new > self.nvalid {
             return Err(format!("Fix ave/time missed timestep (fix {}: its next sample is step {}, the new step {new})", self.id, self.nvalid));
         }

@@ -31,6 +31,7 @@ use crate::scene::region::Region;
 use crate::scene::{Boundary, Domain, Scene};
 use crate::codec::{Reader, Writer};
 use crate::step::fix::{Fix, FixContext};
+use crate::step::fixes::insert_stream::{in_subdomain, Stream};
 
 /// LIGGGHTS' SEED_OFFSET: the region's random stream is seeded with the fix's seed + 12.
 const SEED_OFFSET: i32 = 12;
@@ -310,23 +311,30 @@ pub struct Insert {
     insertion_ratio: f64,
     /// calc_insertion_properties has run (LIGGGHTS' setup_flag).
     set_up: bool,
+    /// `insert/stream`: its insertion face and frozen spheres (the style has no region).
+    stream: Option<Stream>,
 }
 
 impl Insert {
     /// Parse the arguments after the style, in LIGGGHTS' keyword order: the insertion
-    /// keywords of fix insert first, then those of insert/pack.
+    /// keywords of fix insert first, then those of insert/pack or insert/stream. `dt` is the
+    /// time step now.
+    #[allow(clippy::too_many_arguments)]
     pub fn parse(
         id: &str,
         style: &str,
         groupbit: u32,
         args: &[String],
         step: u64,
+        dt: f64,
         distribution: impl Fn(&str) -> Option<ParticleDistribution>,
         region_exists: impl Fn(&str) -> bool,
+        mesh_exists: impl Fn(&str) -> bool,
     ) -> Result<Insert, String> {
         let style: &'static str = match style {
             "insert/rate/region" => "insert/rate/region",
             "insert/pack" => "insert/pack",
+            "insert/stream" => "insert/stream",
             other => return Err(format!("fix style '{other}' is not an insertion style")),
         };
         if args.len() < 4 {
@@ -381,6 +389,7 @@ impl Insert {
             region_volume: 0.0,
             insertion_ratio: 0.0,
             set_up: false,
+            stream: (style == "insert/stream").then(Stream::new),
         };
         let mut have_dist = false;
         let mut i = 2;
@@ -504,6 +513,10 @@ impl Insert {
                 _ => break,
             }
         }
+        if let Some(stream) = f.stream.as_mut() {
+            stream.parse(args, i, &mesh_exists, dt)?;
+            i = args.len();
+        }
         // fix_insert_pack.cpp's keywords.
         let mut region = None;
         let (mut vf, mut ntotal, mut mtotal) = (0.0, 0usize, 0.0);
@@ -557,7 +570,9 @@ impl Insert {
         if !have_dist {
             return Err(format!("fix {style}: have to define a 'distributiontemplate'"));
         }
-        f.region_id = region.ok_or_else(|| format!("fix {style}: must define an insertion region"))?;
+        if f.stream.is_none() {
+            f.region_id = region.ok_or_else(|| format!("fix {style}: must define an insertion region"))?;
+        }
         if f.ninsert > 0 && f.massinsert > 0.0 {
             return Err(format!("fix {style}: must not define both 'nparticles' and 'mass'"));
         }
@@ -592,7 +607,7 @@ impl Insert {
             } else {
                 PackTarget::Mass(mtotal)
             });
-        } else if vf > 0.0 || ntotal > 0 || mtotal > 0.0 {
+        } else if f.stream.is_none() && (vf > 0.0 || ntotal > 0 || mtotal > 0.0) {
             return Err("fix insert/rate/region: volumefraction_region, particles_in_region and mass_in_region belong to insert/pack".into());
         }
         f.next_step = f.first_ins_step;
@@ -628,11 +643,18 @@ impl Insert {
 
     /// calc_insertion_properties (once, at the first set-up), and the start statistics.
     fn set_up(&mut self, ctx: &mut FixContext) -> Result<(), String> {
-        let region = self.region(ctx.scene)?;
-        let domain = ctx.scene.domain()?.clone();
-        self.region_rng = RanPark::new(self.seed + SEED_OFFSET);
-        self.region_volume = self.volume_mc(&region, &domain)?;
         let style = self.style;
+        if let Some(stream) = self.stream.as_mut() {
+            let k = ctx.scene.mesh_index(&stream.face_id).ok_or_else(|| format!("fix {}: the insertion face's mesh fix '{}' is gone", self.id, stream.face_id))?;
+            let r = self.dist.max_radius;
+            let every = stream.set_up(&ctx.scene.meshes[k], self.velocity, self.insert_every, self.overlap_check, self.all_in, r, r, ctx.dt)?;
+            self.insert_every = Some(every);
+        } else {
+            let region = self.region(ctx.scene)?;
+            let domain = ctx.scene.domain()?.clone();
+            self.region_rng = RanPark::new(self.seed + SEED_OFFSET);
+            self.region_volume = self.volume_mc(&region, &domain)?;
+        }
         let every = self.insert_every.ok_or_else(|| format!("fix {style}: must define 'insert_every'"))?;
         if self.pack.is_some() {
             if self.ninsert > 0 || self.massinsert > 0.0 {
@@ -647,14 +669,19 @@ impl Insert {
             }
             if self.ninsert == 0 && self.ninsert_exists {
                 if self.massinsert > 0.0 {
-                    self.ninsert = (self.massinsert / self.dist.mass_expect) as usize;
+                    // insert/stream adds 1e-14 against round-off; insert/rate/region does not.
+                    let tiny = if self.stream.is_some() { 1e-14 } else { 0.0 };
+                    if self.massinsert / self.dist.mass_expect > 2e9 {
+                        return Err(format!("fix {style}: you are attempting to insert more than 2e9 particles. Reduce the mass to be inserted or increase the particle diameter"));
+                    }
+                    self.ninsert = ((self.massinsert + tiny) / self.dist.mass_expect) as usize;
                 } else {
-                    return Err("fix insert/rate/region: must define either 'nparticles' or 'mass'".into());
+                    return Err(format!("fix {style}: must define either 'nparticles' or 'mass'"));
                 }
             }
             if self.nflowrate == 0.0 {
                 if self.massflowrate == 0.0 {
-                    return Err("fix insert/rate/region: must define either 'massrate' or 'particlerate'".into());
+                    return Err(format!("fix {style}: must define either 'massrate' or 'particlerate'"));
                 }
                 self.nflowrate = self.massflowrate / self.dist.mass_expect;
             } else {
@@ -761,20 +788,15 @@ impl Insert {
 
     /// One insertion (FixInsert::pre_exchange): returns the number of spheres added.
     fn insert(&mut self, ctx: &mut FixContext) -> Result<usize, String> {
+        if self.stream.is_some() {
+            return self.insert_stream(ctx);
+        }
         let region = self.region(ctx.scene)?;
         let domain = ctx.scene.domain()?.clone();
         let mut n = self.ninsert_this(ctx.scene, &region, &domain)?;
         if self.ninsert_exists && self.ninserted + n >= self.ninsert {
             n = self.ninsert.saturating_sub(self.ninserted);
         }
-        let every = self.insert_every.unwrap_or(0);
-        let schedule = |f: &mut Insert| {
-            if every > 0 && (!f.ninsert_exists || f.ninserted < f.ninsert) {
-                f.next_step += every;
-            } else {
-                f.next_step = 0;
-            }
-        };
         // FixInsertPack::insertion_fraction: LIGGGHTS counts a shrink-wrapped box as changing
         // (Domain::init sets box_change_size for `s`/`m` sides), so it measures the region's
         // volume again before every insertion, drawing from the region's random stream that
@@ -787,7 +809,7 @@ impl Insert {
             if self.nflowrate > 0.0 || self.massflowrate > 0.0 {
                 ctx.out.warning("Particle insertion: Inserting no particle - check particle insertion settings");
             }
-            schedule(self);
+            self.schedule();
             return Ok(0);
         }
         let templates = self.dist.templates.clone();
@@ -818,15 +840,6 @@ impl Insert {
                 }
             }
         };
-        let border = |pos: Vec3| -> f64 {
-            let dlo = (0..3).map(|d| (domain.lo[d] - pos[d]).abs()).fold(f64::INFINITY, f64::min);
-            let dhi = (0..3).map(|d| (domain.hi[d] - pos[d]).abs()).fold(f64::INFINITY, f64::min);
-            if dlo < dhi {
-                dlo
-            } else {
-                dhi
-            }
-        };
         let mut placed: Vec<(usize, Vec3, Vec3)> = Vec::with_capacity(n);
         if !self.overlap_check {
             for &t in &list {
@@ -846,7 +859,7 @@ impl Insert {
                     loop {
                         pos = draw(&mut self.region_rng, rbound)?;
                         ntry += 1;
-                        if !(self.check_border && ntry < maxtry && border(pos) < rbound) {
+                        if !(self.check_border && ntry < maxtry && subbox_border_distance(&domain, pos) < rbound) {
                             break;
                         }
                     }
@@ -862,36 +875,159 @@ impl Insert {
                 }
             }
         }
-        // Add the spheres, IDs beyond all previous (atom->tag_extend).
-        let mut mass_this = 0.0;
+        self.add_spheres(ctx, &placed, self.omega);
+        self.finish(ctx, placed.len(), n);
+        Ok(placed.len())
+    }
+
+    /// One insertion of insert/stream (FixInsert::pre_exchange with FixInsertStream's
+    /// pre_insert, insertion_fraction, is_nearby, x_v_omega and finalize_insertion), in
+    /// LIGGGHTS' order of random draws.
+    fn insert_stream(&mut self, ctx: &mut FixContext) -> Result<usize, String> {
+        let mut stream = self.stream.take().expect("an insert/stream fix");
+        let result = self.insert_stream_with(ctx, &mut stream);
+        self.stream = Some(stream);
+        result
+    }
+
+    fn insert_stream_with(&mut self, ctx: &mut FixContext, stream: &mut Stream) -> Result<usize, String> {
+        let domain = ctx.scene.domain()?.clone();
+        let k = ctx.scene.mesh_index(&stream.face_id).ok_or_else(|| format!("fix {}: the insertion face's mesh fix '{}' is gone", self.id, stream.face_id))?;
+        if !stream.volume_in_box(&domain) {
+            ctx.out.warning("Fix insert/stream: Extruded insertion face extends outside domain, may not insert all particles correctly");
+        }
+        if self.ninsert_per == 0.0 {
+            return Err(format!("fix {} {}: ninsert_per == 0", self.id, self.style));
+        }
+        let mut n = (self.ninsert_per + self.rng.uniform()) as usize;
+        if self.ninsert_exists && self.ninserted + n >= self.ninsert {
+            n = self.ninsert.saturating_sub(self.ninserted);
+        }
+        // distribute_ninsert_this: on one process, with exact numbers, the fraction only
+        // has to be measured (and be about 1).
+        stream.check_fraction(&mut ctx.scene.meshes[k], &mut self.rng, &domain)?;
+        let list = self.dist.randomize_list(n);
+        if n == 0 {
+            if self.nflowrate > 0.0 || self.massflowrate > 0.0 {
+                ctx.out.warning("Particle insertion: Inserting no particle - check particle insertion settings");
+            }
+            self.schedule();
+            return Ok(0);
+        }
+        let max_r = self.dist.max_radius.max(ctx.scene.particles.max_radius());
+        let mut near = NearList::new(2.0 * max_r);
+        if self.overlap_check {
+            if let Some(nearby) = stream.near_filter(&ctx.scene.meshes[k], &domain, self.dist.max_radius) {
+                let p = &ctx.scene.particles;
+                for i in 0..p.len() {
+                    if nearby(p.x[i]) {
+                        near.insert(p.x[i], p.radius[i]);
+                    }
+                }
+            }
+        }
+        let face = &mut ctx.scene.meshes[k];
+        let v = stream.v_normal;
+        let maxtry = n * self.maxattempt;
+        let mut ntry = 0;
+        let mut placed: Vec<(usize, Vec3, Vec3)> = Vec::with_capacity(n);
+        if !self.overlap_check {
+            for &t in &list {
+                let r = self.dist.templates[t].radius;
+                let mut pos;
+                loop {
+                    pos = stream.random_position(face, &mut self.rng, r, false);
+                    ntry += 1;
+                    if !(ntry < maxtry && !in_subdomain(&domain, pos)) {
+                        break;
+                    }
+                }
+                if ntry < maxtry {
+                    placed.push((t, pos, v));
+                }
+            }
+        } else {
+            while ntry < maxtry && placed.len() < n {
+                let t = list[placed.len()];
+                let r = self.dist.templates[t].radius;
+                let mut ok = false;
+                while !ok && ntry < maxtry {
+                    let mut pos;
+                    loop {
+                        pos = stream.random_position(face, &mut self.rng, r, true);
+                        ntry += 1;
+                        if !(ntry < maxtry && (!in_subdomain(&domain, pos) || subbox_border_distance(&domain, pos) < r)) {
+                            break;
+                        }
+                    }
+                    if ntry < maxtry && !near.overlaps(pos, r) {
+                        near.insert(pos, r);
+                        placed.push((t, pos, v));
+                        ok = true;
+                    }
+                }
+            }
+        }
+        let first = self.add_spheres(ctx, &placed, [0.0; 3]);
+        for (j, &(_, pos, _)) in placed.iter().enumerate() {
+            let v = self.random_velocity();
+            stream.freeze(first + j, pos, ctx.step, ctx.dt, v, self.omega);
+        }
+        self.finish(ctx, placed.len(), n);
+        Ok(placed.len())
+    }
+
+    /// Add the spheres (template, position, velocity) with spin `omega`, IDs beyond all
+    /// previous (atom->tag_extend). Returns the index of the first.
+    fn add_spheres(&mut self, ctx: &mut FixContext, placed: &[(usize, Vec3, Vec3)], omega: Vec3) -> usize {
         let p = &mut ctx.scene.particles;
+        let first = p.len();
         let first_id = p.max_id() + 1;
         for (n_new, &(t, pos, v)) in placed.iter().enumerate() {
-            let tp = &templates[t];
+            let tp = &self.dist.templates[t];
             let k = p.push(first_id + n_new as u32, tp.atom_type, pos, tp.radius, tp.density, tp.mass());
             p.mask[k] = 1 | self.groupbit;
             p.v[k] = v;
-            p.omega[k] = self.omega;
-            mass_this += tp.mass();
+            p.omega[k] = omega;
         }
-        self.ninserted += placed.len();
+        first
+    }
+
+    /// The tally and statistics of an insertion of `inserted` of `n` spheres (the last
+    /// `inserted` particles), and the next insertion's step.
+    fn finish(&mut self, ctx: &mut FixContext, inserted: usize, n: usize) {
+        let p = &ctx.scene.particles;
+        let mut mass_this = 0.0;
+        for k in p.len() - inserted..p.len() {
+            mass_this += p.mass[k];
+        }
+        self.ninserted += inserted;
         self.massinserted += mass_this;
         if self.verbose {
             ctx.out.line(&format!(
                 "INFO: Particle insertion {}: inserted {} particle templates (mass {}) at step {}\n - a total of {} particle templates (mass {}) inserted so far.",
                 self.id,
-                placed.len(),
+                inserted,
                 eepa_deck::format_e(mass_this, 6),
                 ctx.step,
                 self.ninserted,
                 eepa_deck::format_e(self.massinserted, 6)
             ));
         }
-        if placed.len() < n {
+        if inserted < n {
             ctx.out.warning("Particle insertion: Less insertions than requested");
         }
-        schedule(self);
-        Ok(placed.len())
+        self.schedule();
+    }
+
+    /// The next insertion's step (0: no more).
+    fn schedule(&mut self) {
+        let every = self.insert_every.unwrap_or(0);
+        if every > 0 && (!self.ninsert_exists || self.ninserted < self.ninsert) {
+            self.next_step += every;
+        } else {
+            self.next_step = 0;
+        }
     }
 }
 
@@ -903,12 +1039,25 @@ impl Fix for Insert {
         self.style
     }
     fn init(&mut self, ctx: &mut FixContext) -> Result<(), String> {
-        self.region(ctx.scene)?;
+        if let Some(stream) = self.stream.as_mut() {
+            let k = ctx.scene.mesh_index(&stream.face_id).ok_or_else(|| format!("fix {}: the insertion face's mesh fix '{}' is gone", self.id, stream.face_id))?;
+            if ctx.scene.meshes[k].moving {
+                return Err(format!("fix {}: cannot translate, rotate, scale mesh which is used for particle insertion", self.id));
+            }
+        } else {
+            self.region(ctx.scene)?;
+        }
         if self.next_step > 0 && self.next_step < ctx.step {
             return Err(format!("fix {}: 'start' step can not be before current step", self.id));
         }
         if !self.set_up {
             self.set_up(ctx)?;
+        } else if let Some(stream) = self.stream.as_mut().filter(|s| !s.ready()) {
+            // A fix re-created after a restart works out its face's geometry again, as
+            // LIGGGHTS' new fix does at its first set-up.
+            let k = ctx.scene.mesh_index(&stream.face_id).ok_or_else(|| format!("fix {}: the insertion face's mesh fix '{}' is gone", self.id, stream.face_id))?;
+            let r = self.dist.max_radius;
+            stream.set_up(&ctx.scene.meshes[k], self.velocity, self.insert_every, self.overlap_check, self.all_in, r, r, ctx.dt)?;
         }
         Ok(())
     }
@@ -917,11 +1066,30 @@ impl Fix for Insert {
     }
     /// FixInsert::reset_timestep: the next insertion keeps its distance in steps (0, no
     /// further insertion, stays 0).
-    fn reset_timestep(&mut self, new: u64, old: u64) -> Result<(), String> {
+    fn reset_timestep(&mut self, new: u64, old: u64, scene: &Scene) -> Result<(), String> {
         if self.next_step > 0 {
             self.next_step = (self.next_step as i64 + (new as i64 - old as i64)).max(0) as u64;
         }
+        if let Some(stream) = self.stream.as_mut() {
+            stream.reset_timestep(new, old, &scene.particles.x);
+        }
         Ok(())
+    }
+    fn after_restart(&mut self, scene: &Scene, step: u64, dt: f64) {
+        if let Some(stream) = self.stream.as_mut() {
+            stream.recalc_release(&scene.particles.x, step, dt);
+        }
+    }
+    fn end_of_step(&mut self, ctx: &mut FixContext) -> Result<(), String> {
+        if let Some(stream) = self.stream.as_mut() {
+            stream.end_of_step(&mut ctx.scene.particles, self.groupbit, ctx.step, ctx.dt);
+        }
+        Ok(())
+    }
+    fn particles_removed(&mut self, kept: &[usize]) {
+        if let Some(stream) = self.stream.as_mut() {
+            stream.particles_removed(kept);
+        }
     }
     fn wants_rebuild(&self, ctx: &FixContext) -> bool {
         self.next_step == ctx.step && self.most_recent != Some(ctx.step)
@@ -940,7 +1108,7 @@ impl Fix for Insert {
             _ => Err(format!("fix {} has a global vector of 2 values (number and mass inserted), index {index} is out of range", self.id)),
         }
     }
-    fn save_state(&self, _scene: &Scene) -> Option<Vec<u8>> {
+    fn save_state(&self, scene: &Scene) -> Option<Vec<u8>> {
         let mut w = Writer::default();
         w.i32(self.rng.seed);
         w.bool(self.rng.saved.is_some());
@@ -960,9 +1128,12 @@ impl Fix for Insert {
         w.f64(self.ninsert_per);
         w.f64(self.region_volume);
         w.f64(self.insertion_ratio);
+        if let Some(stream) = &self.stream {
+            stream.save(&mut w, &scene.particles.id);
+        }
         Some(w.bytes)
     }
-    fn load_state(&mut self, data: &[u8], _scene: &mut Scene) -> Result<(), String> {
+    fn load_state(&mut self, data: &[u8], scene: &mut Scene) -> Result<(), String> {
         let mut r = Reader::new(data, "the restart state of an insertion fix");
         self.rng.seed = r.i32()?;
         let has_saved = r.bool()?;
@@ -989,10 +1160,24 @@ impl Fix for Insert {
         self.ninsert_per = r.f64()?;
         self.region_volume = r.f64()?;
         self.insertion_ratio = r.f64()?;
+        if let Some(stream) = self.stream.as_mut() {
+            stream.load(&mut r, &scene.particles.id)?;
+        }
         Ok(())
     }
     fn as_any(&self) -> &dyn Any {
         self
+    }
+}
+
+/// Domain::dist_subbox_borders on one process: the distance to the nearest side of the box.
+fn subbox_border_distance(domain: &Domain, pos: Vec3) -> f64 {
+    let dlo = (0..3).map(|d| (domain.lo[d] - pos[d]).abs()).fold(f64::INFINITY, f64::min);
+    let dhi = (0..3).map(|d| (domain.hi[d] - pos[d]).abs()).fold(f64::INFINITY, f64::min);
+    if dlo < dhi {
+        dlo
+    } else {
+        dhi
     }
 }
 

@@ -2,7 +2,9 @@
 //! nve/sphere, gravity) are here.
 
 pub mod ave_time;
+pub mod check_timestep;
 pub mod insert;
+pub mod insert_stream;
 pub mod mesh;
 pub mod print;
 pub mod wall_gran;
