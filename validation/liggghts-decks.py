@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """LIGGGHTS' own tutorial decks (Debian's liggghts-doc) in LIGGGHTS 3.8 and in eepa-dem, side by side.
 
-    validation/liggghts-decks.py [--rounds N] [--work DIR] [--eepa-dem PATH]
+    validation/liggghts-decks.py [--rounds N] [--work DIR] [--eepa-dem PATH] [--only NAME,...]
 
 For each deck eepa-dem runs (DECKS below) it runs, N interleaved rounds of: LIGGGHTS, eepa-dem
 (-threads 1, as LIGGGHTS runs serially), and LIGGGHTS on the deck's twin, whose insertion
@@ -14,8 +14,12 @@ additions of the integrator). From the first round it reads:
     text in both logs (insertion follows LIGGGHTS' random stream in both; contact-rich granular
     flow then amplifies round-off, the sum order of forces differing);
   - the physical outcome at the end: the bed's mean height (mean z of the spheres, from the
-    last VTK dump) and the kinetic energy averaged over the last ten thermo rows.
-In the first round two more twins run (velocity times 1 + 2e-12 and 1 + 3e-12); the verdict is
+    last VTK dump) and the kinetic energy averaged over the last ten thermo rows; for a deck
+    with a `dump mesh/gran/VTK ... wear`, also the wear summed over the triangles of its last
+    mesh dump.
+--only runs the named decks (e.g. `--only chute_wear`) and keeps the other rows of the last
+summary.csv.
+In the first round two more twins run (velocity times 1 − 2e-12 and 1 − 3e-12); the verdict is
 'agree' when eepa-dem's outcome lies within 3 σ of the mean of the four LIGGGHTS runs, for both
 quantities (z = (eepa-dem − mean) / σ is reported). Speed: the median of the
 rounds' wall-clock ratio LIGGGHTS / eepa-dem. Writes validation/liggghts-decks.md's table
@@ -23,6 +27,7 @@ rounds' wall-clock ratio LIGGGHTS / eepa-dem. Writes validation/liggghts-decks.m
 """
 import argparse
 import csv
+import math
 import os
 import re
 import shutil
@@ -41,9 +46,15 @@ DECKS = [
     ("hysteresis", "in.hysteresis", "hooke/hysteresis pairs, hooke walls"),
     ("hysteresis", "in.noHysteresis", "hooke"),
     ("contactModels", "in.newModels", "hertz, 1800 spheres inserted at once"),
+    ("insert_stream", "in.insert_stream", "hertz, insert/stream through a 258-triangle face, free fall"),
+    ("meshGran", "in.meshGran", "hooke, rotated STL chute, insert/stream, check/timestep/gran"),
+    ("conveyor", "in.conveyor", "hertz, surface_vel belt in an STL box, insert/stream by mass"),
+    ("chute_wear", "in.chute_wear", "hertz, STL chute with wear finnie, insert/stream by mass rate, boundary f"),
+    ("movingMeshGran", "in.movingMeshGran", "hooke, STL bucket: scale, two rotations, move/mesh linear then rotate"),
 ]
 ROOT = Path(__file__).resolve().parent.parent
-# LIGGGHTS twins of each deck (insertion velocity times 1 + k·1e-12, k = 1 … TWINS).
+# LIGGGHTS twins of each deck (insertion velocity times 1 − k·1e-12, k = 1 … TWINS: slower, so that
+# insert/stream's interval, int(L / (dt |v_n|)), keeps its value).
 TWINS = 3
 
 
@@ -58,9 +69,15 @@ def thermo_rows(log):
 
 def vtk_dumps(work, deck):
     """The deck's `dump custom/vtk` files in `work/post`, as (step, path), by step."""
+    return dump_files(work, deck, r"custom/vtk\s+\d+\s+post/(\S+)_\*\.vtk")
+
+
+def dump_files(work, deck, line_pattern):
+    """The files in `work/post` of the deck's dump whose line matches `line_pattern` (group 1:
+    the file stem before `_*.vtk`), as (step, path), by step."""
     stem = None
     for line in (work / deck).read_text().splitlines():
-        m = re.search(r"custom/vtk\s+\d+\s+post/(\S+)_\*\.vtk", line)
+        m = re.search(line_pattern, line)
         if m:
             stem = m.group(1)
     if stem is None:
@@ -78,8 +95,8 @@ def run(engine_cmd, folder, deck, work, twin=0):
     if twin:
         def bump(m):
             z = float(m.group(3))
-            return f"vel constant {m.group(1)} {m.group(2)} {repr(z * (1.0 + twin * 1e-12))}"
-        new = re.sub(r"vel constant (\S+) (\S+) (\S+)", bump, text)
+            return f"vel constant {m.group(1)} {m.group(2)} {repr(z * (1.0 - twin * 1e-12))}"
+        new = re.sub(r"vel constant (\S+) (\S+) ([-+0-9.eE]+)", bump, text)
         assert new != text, f"{deck}: no 'vel constant' to perturb"
         (work / deck).write_text(new)
     start = time.monotonic()
@@ -97,7 +114,35 @@ def outcome(work, deck, log):
     dumps = vtk_dumps(work, deck)
     atoms = vtk_atoms(dumps[-1][1]) if dumps else {}
     height = sum(p[2] for p in atoms.values()) / len(atoms) if atoms else float("nan")
-    return {"height": height, "ke": sum(kes) / len(kes), "rows": rows}
+    result = {"height": height, "ke": sum(kes) / len(kes), "rows": rows}
+    meshes = mesh_dumps(work, deck)
+    if meshes:
+        result["wear"] = sum(mesh_arrays(meshes[-1][1])["wear"])
+    return result
+
+
+def mesh_dumps(work, deck):
+    """The deck's `dump mesh/gran/VTK ... wear` files in `work/post`, as (step, path), by step."""
+    return dump_files(work, deck, r"mesh/gran/VTK\s+\d+\s+post/(\S+)_\*\.vtk.*\bwear\b")
+
+
+def mesh_arrays(path):
+    """The cell arrays of a mesh VTK file: LIGGGHTS' (FIELD FieldData) or eepa-dem's (SCALARS)."""
+    w = path.read_text().split()
+    out = {}
+    if "FIELD" in w:
+        i = w.index("FIELD")
+        k = i + 3
+        for _ in range(int(w[i + 2])):
+            nc, nt = int(w[k + 1]), int(w[k + 2])
+            out[w[k]] = [float(x) for x in w[k + 4:k + 4 + nc * nt]]
+            k += 4 + nc * nt
+    else:
+        ncell = int(w[w.index("CELL_DATA") + 1])
+        for i, x in enumerate(w):
+            if x == "SCALARS":
+                out[w[i + 1]] = [float(v) for v in w[i + 6:i + 6 + ncell]]
+    return out
 
 
 def vtk_atoms(path):
@@ -119,11 +164,20 @@ def positions_agree_until(work_a, work_b, deck):
     last = None
     for step, path in vtk_dumps(work_a, deck):
         a, b = vtk_atoms(path), vtk_atoms(work_b / "post" / path.name)
-        # LIGGGHTS writes 6 significant digits: a coordinate agrees within half a unit of its last.
-        if a.keys() != b.keys() or any(abs(a[i][d] - b[i][d]) > 5e-6 * abs(b[i][d]) + 1e-15 for i in a for d in range(3)):
+        # LIGGGHTS writes floats with 6 significant digits: a coordinate agrees within half a
+        # unit of its 6th digit plus a float's rounding.
+        if a.keys() != b.keys() or any(abs(a[i][d] - b[i][d]) > printed(b[i][d]) for i in a for d in range(3)):
             return last, step
         last = step
     return last, None
+
+
+def printed(x):
+    """Half a unit of the 6th significant digit of x, plus float32 rounding (LIGGGHTS' VTK)."""
+    if x == 0.0:
+        return 1e-300
+    e = math.floor(math.log10(abs(x)))
+    return 0.5 * 10.0 ** (e - 5) + abs(x) * 2.0 ** -24
 
 
 def identical_until(a, b):
@@ -140,7 +194,9 @@ def main():
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--work", default="/tmp/eepa-liggghts-decks")
     ap.add_argument("--eepa-dem", default=str(ROOT / "target/release/eepa-dem"))
+    ap.add_argument("--only", default="", help="comma-separated deck names (e.g. chute_wear); the other rows come from the last summary.csv")
     args = ap.parse_args()
+    only = [n for n in args.only.split(",") if n]
     if not TUTORIALS.is_dir():
         sys.exit(f"LIGGGHTS' tutorials are not at {TUTORIALS}; install them with {INSTALL}")
     if shutil.which("liggghts") is None:
@@ -148,8 +204,19 @@ def main():
     dem = [args.eepa_dem, "-threads", "1"]
     work = Path(args.work)
     results = []
+    out_dir = ROOT / "validation/results/liggghts-decks"
+    previous = {}
+    if only and (out_dir / "summary.csv").exists():
+        with open(out_dir / "summary.csv") as f:
+            for row in csv.DictReader(f):
+                previous[row["deck"]] = {k: number_or_text(v) for k, v in row.items()}
     for folder, deck, what in DECKS:
         name = deck.removeprefix("in.")
+        if only and name not in only:
+            if f"{folder}/{deck}" not in previous:
+                sys.exit(f"--only: no earlier row for {folder}/{deck} in {out_dir / 'summary.csv'}; run without --only first")
+            results.append(previous[f"{folder}/{deck}"])
+            continue
         ratios, first = [], {}
         for r in range(args.rounds):
             t_l, log_l = run(["liggghts"], folder, deck, work / name / "liggghts")
@@ -173,36 +240,75 @@ def main():
         row = {"deck": f"{folder}/{deck}", "what": what, "positions_agree_to": same_until, "positions_first_differ": first_differ,
                "thermo_identical_to": identical_until(L["rows"], D["rows"]),
                "twin_identical_to": identical_until(L["rows"], T["rows"]), "speed_ratio": statistics.median(ratios)}
-        verdicts = []
-        for q in ("height", "ke"):
+        for q in ("height", "ke", "wear"):
+            if q not in L:
+                row[f"{q}_liggghts"] = row[f"{q}_dem"] = row[f"{q}_twin"] = row[f"{q}_liggghts_mean"] = row[f"{q}_liggghts_sigma"] = row[f"{q}_z"] = None
+                continue
             runs = [L[q]] + [t[q] for t in twins]
             mean = statistics.mean(runs)
             sigma = statistics.stdev(runs)
             row[f"{q}_liggghts"], row[f"{q}_dem"], row[f"{q}_twin"] = L[q], D[q], T[q]
             row[f"{q}_liggghts_mean"], row[f"{q}_liggghts_sigma"] = mean, sigma
-            row[f"{q}_z"] = (D[q] - mean) / sigma if sigma > 0 else float("inf")
-            verdicts.append(abs(D[q] - mean) <= 3.0 * sigma)
-        row["verdict"] = "agree" if all(verdicts) else "differ"
         results.append(row)
-    out_dir = ROOT / "validation/results/liggghts-decks"
+    for r in results:
+        judge(r)
     out_dir.mkdir(parents=True, exist_ok=True)
     with open(out_dir / "summary.csv", "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(results[0].keys()))
+        fields = list(dict.fromkeys(k for r in results for k in r))
+        w = csv.DictWriter(f, fieldnames=fields)
         w.writeheader()
         w.writerows(results)
-    lines = [f"| deck | models | every sphere in place to step | thermo identical to step (twin) | bed mean height, mm: LIGGGHTS {TWINS + 1} runs mean ± σ / eepa-dem (z) | kinetic energy (last 10 rows), µJ: LIGGGHTS mean ± σ / eepa-dem (z) | verdict | speed LIGGGHTS / eepa-dem |",
-             "|---|---|---|---|---|---|---|---|"]
+    lines = [f"| deck | models | every sphere in place to step | thermo identical to step (twin) | bed mean height, mm: LIGGGHTS {TWINS + 1} runs mean ± σ / eepa-dem (z) | kinetic energy (last 10 rows), J: LIGGGHTS mean ± σ / eepa-dem (z) | wear, Σ over the mesh: LIGGGHTS mean ± σ / eepa-dem (z) | verdict | speed LIGGGHTS / eepa-dem |",
+             "|---|---|---|---|---|---|---|---|---|"]
     for r in results:
         lines.append(
             f"| `{r['deck']}` | {r['what']} | {r['positions_agree_to']} | {r['thermo_identical_to']} ({r['twin_identical_to']}) | "
-            f"{1e3 * r['height_liggghts_mean']:.3f} ± {1e3 * r['height_liggghts_sigma']:.3f} / {1e3 * r['height_dem']:.3f} ({r['height_z']:+.1f}) | "
-            f"{1e6 * r['ke_liggghts_mean']:.3g} ± {1e6 * r['ke_liggghts_sigma']:.2g} / {1e6 * r['ke_dem']:.3g} ({r['ke_z']:+.1f}) | {r['verdict']} | {r['speed_ratio']:.2f}× |"
+            f"{1e3 * r['height_liggghts_mean']:.3f} ± {1e3 * r['height_liggghts_sigma']:.3f} / {1e3 * r['height_dem']:.3f} ({z_text(r['height_z'])}) | "
+            f"{r['ke_liggghts_mean']:.4g} ± {r['ke_liggghts_sigma']:.2g} / {r['ke_dem']:.4g} ({z_text(r['ke_z'])}) | {wear_cell(r)} | {r['verdict']} | {r['speed_ratio']:.2f}× |"
         )
     doc = ROOT / "validation/liggghts-decks.md"
     text = doc.read_text()
     start, end = text.index("<!-- TABLE -->"), text.index("<!-- /TABLE -->")
     doc.write_text(text[: start + len("<!-- TABLE -->")] + "\n" + "\n".join(lines) + "\n" + text[end:])
     print("\n".join(lines))
+
+
+def judge(r):
+    """z = (eepa-dem − mean) / σ per outcome, and the verdict: 'agree' when every outcome is
+    within 3 σ of LIGGGHTS' mean, or within the outcomes' own rounding (1e-5 relative: they come
+    from 6-digit output) where LIGGGHTS' runs do not scatter at all."""
+    ok = []
+    for q in ("height", "ke", "wear"):
+        if r.get(f"{q}_dem") is None:
+            continue
+        mean, sigma, d = r[f"{q}_liggghts_mean"], r[f"{q}_liggghts_sigma"], r[f"{q}_dem"]
+        r[f"{q}_z"] = (d - mean) / sigma if sigma > 0 else (0.0 if d == mean else math.copysign(math.inf, d - mean))
+        ok.append(abs(d - mean) <= 3.0 * sigma + 1e-5 * abs(mean))
+    r["verdict"] = "agree" if all(ok) else "differ"
+
+
+def z_text(z):
+    return "σ = 0" if math.isinf(z) else f"{z:+.1f}"
+
+
+def wear_cell(r):
+    if r.get("wear_dem") is None:
+        return "—"
+    return f"{r['wear_liggghts_mean']:.4g} ± {r['wear_liggghts_sigma']:.2g} / {r['wear_dem']:.4g} ({z_text(r['wear_z'])})"
+
+
+def number_or_text(v):
+    """A summary.csv cell as it was written: a number, None (empty) or text."""
+    if v == "":
+        return None
+    try:
+        return int(v)
+    except ValueError:
+        pass
+    try:
+        return float(v)
+    except ValueError:
+        return v
 
 
 if __name__ == "__main__":

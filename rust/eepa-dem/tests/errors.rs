@@ -243,4 +243,14 @@ pair_style gran model hertz tangential history\npair_coeff * *\n";
     fails_with_plane(&format!("{head}fix belt all mesh/surface file plane.stl type 1\ndump s all mesh/stl 100 mesh.stl\n"), &["in.deck:19: dump:", "filename like 'dump*.stl'"]);
     fails_with_plane(&format!("{head}fix belt all mesh/surface file plane.stl type 1\ndump s all mesh/stl 100 m*.stl nope\n"), &["in.deck:19: dump:", "mesh 'nope'"]);
     fails_with_plane(&format!("{head}fix belt all mesh/surface file plane.stl type 1\ndump s all mesh/stl 100 m*.stl binary\n"), &["in.deck:19: dump:", "'binary' is not supported"]);
+    fails_with_plane(&format!("{head}fix cad all mesh/surface/stress file plane.stl type 1 wear archard\n"), &["in.deck:18: fix:", "expecting 'finnie' or 'off' as wear argument"]);
+    fails_with_plane(
+        &format!("{head}fix cad all mesh/surface/stress file plane.stl type 1 wear finnie\nrun 1\n"),
+        &["in.deck:19: run:", "k_finnie"],
+    );
+    let stress = format!("{head}fix cad all mesh/surface/stress file plane.stl type 1 wear finnie\n");
+    fails_with_plane(&format!("{stress}dump m all mesh/gran/VTK 100 m_*.vtk cad\n"), &["in.deck:19: dump:", "No dump quantity selected"]);
+    fails_with_plane(&format!("{stress}dump m all mesh/gran/VTK 100 m_*.vtk vel cad\n"), &["in.deck:19: dump:", "quantity 'vel' is not supported"]);
+    fails_with_plane(&format!("{stress}dump m all mesh/gran/VTK 100 m_*.vtp stress cad\n"), &["in.deck:19: dump:", "must end in .vtk"]);
+    fails_with_plane(&format!("{stress}dump m all mesh/gran/VTK 100 m_*.vtk stress nope\n"), &["in.deck:19: dump:", "mesh 'nope'"]);
 }

@@ -93,6 +93,16 @@ fn mesh_gran_runs_to_its_end() {
 }
 
 #[test]
+fn moving_mesh_gran_runs_to_its_end() {
+    runs_to_its_end("movingMeshGran", "in.movingMeshGran", 70000);
+}
+
+#[test]
+fn chute_wear_runs_to_its_end() {
+    runs_to_its_end("chute_wear", "in.chute_wear", 100000);
+}
+
+#[test]
 fn conveyor_runs_to_its_end() {
     runs_to_its_end("conveyor", "in.conveyor", 140000);
 }
@@ -140,8 +150,6 @@ fn decks_not_supported_yet_stop_at_their_first_unsupported_line() {
         ("packing", "in.packing", "in.packing:82: variable:", "variable style 'atom' is not supported"),
         // Without in.insert_stream's restart file first.
         ("insert_stream", "in.insert_stream_reset_timestep", "in.insert_stream_reset_timestep:13: read_restart:", "Cannot open restart file post/liggghts.restart"),
-        ("movingMeshGran", "in.movingMeshGran", "in.movingMeshGran:85: fix:", "move/mesh style 'rotate' is not supported"),
-        ("chute_wear", "in.chute_wear", "in.chute_wear:36: fix:", "fix mesh/surface/stress keyword 'wear' is not supported"),
     ] {
         let dir = tutorial(folder);
         let out = eepa_dem(dir.path(), deck);

@@ -133,3 +133,117 @@ fn spheres_on_a_belt_and_a_rotated_mesh_match_liggghts() {
     let t = read_thermo(&dir.path().join("log.dem"));
     assert!(t.last().unwrap()[6].abs() > 0.0 && t.iter().all(|r| r[3] > 0.0 || r[0] == 0.0), "ramp force and check/timestep/gran in the thermo");
 }
+
+/// The cell arrays of a legacy VTK mesh file, LIGGGHTS' (`FIELD FieldData N` with `name 1 n
+/// double`) or eepa-dem's (`SCALARS name double 1`).
+fn mesh_vtk_arrays(path: &std::path::Path) -> std::collections::BTreeMap<String, Vec<f64>> {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let w: Vec<&str> = text.split_whitespace().collect();
+    let mut out = std::collections::BTreeMap::new();
+    if let Some(i) = w.iter().position(|&x| x == "FIELD") {
+        let n: usize = w[i + 2].parse().unwrap();
+        let mut k = i + 3;
+        for _ in 0..n {
+            let (nc, nt): (usize, usize) = (w[k + 1].parse().unwrap(), w[k + 2].parse().unwrap());
+            out.insert(w[k].to_string(), w[k + 4..k + 4 + nc * nt].iter().map(|x| x.parse().unwrap()).collect());
+            k += 4 + nc * nt;
+        }
+    } else {
+        let ncell: usize = w[w.iter().position(|&x| x == "CELL_DATA").unwrap() + 1].parse().unwrap();
+        for (i, &x) in w.iter().enumerate() {
+            if x == "SCALARS" {
+                out.insert(w[i + 1].to_string(), w[i + 6..i + 6 + ncell].iter().map(|x| x.parse().unwrap()).collect());
+            }
+        }
+    }
+    out
+}
+
+/// Two spheres bouncing and then sliding over a `mesh/surface/stress ... wear finnie` plate,
+/// one per triangle:
+/// the contacts bit for bit, and every `dump mesh/gran/VTK` snapshot's normal and shear
+/// stress and Finnie wear per triangle as LIGGGHTS writes them (to its 12 printed digits).
+fn wear_deck(file: &str) -> String {
+    format!(
+        "{head}{HERTZ}fix m6 all property/global k_finnie peratomtypepair 2 1.0 0.7 0.7 0.5\n\
+         fix plate all mesh/surface/stress file plane.stl type 2 wear finnie\n\
+         fix wall all wall/gran model hertz tangential history rolling_friction cdt mesh n_meshes 1 meshes plate\n\
+         create_atoms 1 single 0.0013 -0.0012 0.000499 units box\n\
+         set atom 1 diameter 0.001 density 2500 vx -0.3 vy 0.05\n\
+         create_atoms 1 single -0.002 0.0015 0.000598 units box\n\
+         set atom 2 diameter 0.0012 density 2500 vx 0.2 vz -0.01\n\
+         fix grav all gravity 9.81 vector 0 0 -1\nfix integr all nve/sphere\n{dump}\
+         dump dm all mesh/gran/VTK 500 mesh_*.vtk stress wear plate\n\
+         thermo_style custom step atoms ke f_plate[1] f_plate[2] f_plate[3]\n\
+         thermo 500\nthermo_modify format float %.17g\nrun 20000\n",
+        head = deck_head(2, -0.01, 0.01),
+        dump = dump_lines(file),
+    )
+}
+
+#[test]
+fn finnie_wear_and_mesh_stresses_match_liggghts() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("plane.stl"), plane_stl(0.004)).unwrap();
+    run_liggghts(dir.path(), &wear_deck("dump.liggghts"));
+    let steps: Vec<u64> = (0..=40).map(|k| 500 * k).collect();
+    for s in &steps {
+        std::fs::rename(dir.path().join(format!("mesh_{s}.vtk")), dir.path().join(format!("liggghts_{s}.vtk"))).unwrap();
+    }
+    run_dem(dir.path(), &wear_deck("dump.dem"));
+    assert_same_history(dir.path(), "hertz spheres sliding on a wear finnie plate");
+    assert_same_thermo(dir.path(), "mesh/surface/stress force");
+    let (mut worn, mut loaded, mut sheared) = (0.0, 0, 0);
+    for s in &steps {
+        let a = mesh_vtk_arrays(&dir.path().join(format!("liggghts_{s}.vtk")));
+        let b = mesh_vtk_arrays(&dir.path().join(format!("mesh_{s}.vtk")));
+        assert_eq!(a.keys().collect::<Vec<_>>(), b.keys().collect::<Vec<_>>(), "arrays at step {s}");
+        for (name, va) in &a {
+            let vb = &b[name];
+            assert_eq!(va.len(), 2, "{name} at step {s}");
+            for (x, y) in va.iter().zip(vb) {
+                assert!((x - y).abs() <= 1e-10 * x.abs().max(1e-300), "{name} at step {s}: LIGGGHTS {x}, eepa-dem {y}");
+            }
+        }
+        worn = b["wear"].iter().sum::<f64>();
+        loaded += b["normal_stress_average"].iter().filter(|&&v| v > 0.0).count();
+        sheared += b["shear_stress_average"].iter().filter(|&&v| v > 0.0).count();
+    }
+    assert!(worn > 0.0 && loaded > 4 && sheared > 4, "wear {worn}, loaded {loaded}, sheared {sheared} triangle-snapshots");
+}
+
+/// A turntable: the STL plane spinning about a tilted axis through a point off its centre
+/// (`move/mesh rotate`), a sphere resting on it dragged along by the node velocities ω × r,
+/// with `mesh/surface/stress` whose reference point turns with the mesh: between rebuilds the
+/// stored edge vectors and normals turn with the quaternion, at rebuilds they are recomputed
+/// from the nodes, as in LIGGGHTS.
+fn turntable_deck(file: &str) -> String {
+    format!(
+        "{head}{HERTZ}fix table all mesh/surface/stress file plane.stl type 2 move 0 0 -0.002 reference_point 0.001 0 -0.002\n\
+         fix wall all wall/gran model hertz tangential history rolling_friction cdt mesh n_meshes 1 meshes table\n\
+         create_atoms 1 single 0.0025 0.001 -0.0015 units box\n\
+         set atom 1 diameter 0.001 density 2500\n\
+         create_atoms 1 single -0.001 -0.002 -0.0014 units box\n\
+         set atom 2 diameter 0.0012 density 2500\n\
+         fix grav all gravity 9.81 vector 0 0 -1\nfix integr all nve/sphere\n\
+         thermo_style custom step atoms ke f_table[1] f_table[2] f_table[3] f_table[4] f_table[5] f_table[6] f_table[7] f_table[8] f_table[9]\n\
+         thermo 100\nthermo_modify format float %.17g\nrun 1000\n\
+         fix spin all move/mesh mesh table rotate origin 0.0005 0.0002 -0.002 axis 0.05 0 1 period 0.1\n{dump}run 5000\n",
+        head = deck_head(2, -0.01, 0.01),
+        dump = dump_lines(file),
+    )
+}
+
+#[test]
+fn spheres_on_a_turntable_match_liggghts() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("plane.stl"), plane_stl(0.004)).unwrap();
+    run_liggghts(dir.path(), &turntable_deck("dump.liggghts"));
+    run_dem(dir.path(), &turntable_deck("dump.dem"));
+    assert_same_history(dir.path(), "hertz spheres on a move/mesh rotate turntable");
+    assert_same_thermo(dir.path(), "turning mesh/surface/stress force, torque and reference point");
+    // The table dragged sphere 1 round: its velocity turned from zero to ω × r.
+    let d = read_dump(&dir.path().join("dump.dem"));
+    let last = d.iter().filter(|(k, _)| k.1 == 1).last().map(|(_, v)| v.clone()).unwrap();
+    assert!(last[3].abs() + last[4].abs() > 0.005, "sphere 1 velocity {:?}", &last[3..6]);
+}

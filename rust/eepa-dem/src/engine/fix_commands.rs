@@ -9,7 +9,7 @@ use crate::scene::walls::Primitive;
 use crate::step::fix::Fix;
 use crate::step::fixes::ave_time::FixAveTime;
 use crate::step::fixes::insert::{Insert, ParticleDistribution, ParticleTemplate};
-use crate::step::fixes::mesh::{MeshSurface, MoveMesh};
+use crate::step::fixes::mesh::{MeshSurface, Motion, MoveMesh};
 use crate::step::fixes::print::FixPrint;
 use crate::step::fixes::wall_gran::{WallGran, WallTarget};
 use crate::step::fixes::{Gravity, NveSphere, PropertyGlobal, RollingPass};
@@ -166,6 +166,7 @@ impl Engine {
         let mut ops: Vec<(&str, [f64; 4])> = Vec::new();
         let mut reference_point = None;
         let mut surface_vel = None;
+        let mut wear = false;
         let stress = style == "mesh/surface/stress";
         while i < args.len() {
             match args[i].as_str() {
@@ -225,6 +226,14 @@ impl Engine {
                     reference_point = Some(vec3(args, i + 1, "reference_point")?);
                     i += 4;
                 }
+                "wear" if stress => {
+                    wear = match arg(args, i + 1, "wear finnie|off")? {
+                        "finnie" => true,
+                        "off" => false,
+                        other => return Err(format!("expecting 'finnie' or 'off' as wear argument, got '{other}'")),
+                    };
+                    i += 2;
+                }
                 "stress" if stress => {
                     if !on_off(arg(args, i + 1, "stress on|off")?, "stress")? {
                         return Err("'stress off' is not supported; use fix mesh/surface".into());
@@ -255,6 +264,9 @@ impl Engine {
         mesh.build_topology();
         if let Some(v) = surface_vel {
             mesh.set_surface_velocity(v);
+        }
+        if wear {
+            mesh.wear = Some(crate::scene::mesh::Wear::default());
         }
         mesh.stress = stress;
         if let Some(p) = reference_point {
@@ -289,10 +301,41 @@ impl Engine {
                 if args.len() != 6 {
                     return Err("'linear' takes exactly 3 velocity components".into());
                 }
-                Ok(MoveMesh { id: id.into(), mesh_id, velocity: vec3(args, 3, "linear velocity")? })
+                Ok(MoveMesh { id: id.into(), mesh_id, motion: Motion::Linear(vec3(args, 3, "linear velocity")?) })
             }
-            Some(other) => Err(format!("move/mesh style '{other}' is not supported (linear)")),
-            None => Err("move/mesh needs a movement style (linear)".into()),
+            Some("rotate") => {
+                if args.len() < 13 {
+                    return Err("Not enough arguments for movement type rotate: 'rotate origin X Y Z axis X Y Z period T'".into());
+                }
+                if args[3] != "origin" {
+                    return Err("Expected keyword 'origin'".into());
+                }
+                if args[7] != "axis" {
+                    return Err("Expected keyword 'axis'".into());
+                }
+                if args[11] != "period" {
+                    return Err("Expected keyword 'period'".into());
+                }
+                if args.len() > 13 {
+                    self.out.warning("Movement type rotate requires only 11 arguments, excess arguments will be ignored");
+                }
+                let origin = vec3(args, 4, "rotate origin")?;
+                let a = vec3(args, 8, "rotate axis")?;
+                let norm = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+                if !(norm > 0.0) {
+                    return Err("the rotation axis must not be zero".into());
+                }
+                // vectorNormalize3D: a multiplication by 1/|a|.
+                let inv = 1.0 / norm;
+                let axis = [a[0] * inv, a[1] * inv, a[2] * inv];
+                let period = number(&args[12], "period")?;
+                if !(period != 0.0) {
+                    return Err("the rotation period must not be zero".into());
+                }
+                Ok(MoveMesh { id: id.into(), mesh_id, motion: Motion::Rotate { origin, axis, omega: 2.0 * std::f64::consts::PI / period } })
+            }
+            Some(other) => Err(format!("move/mesh style '{other}' is not supported (linear, rotate)")),
+            None => Err("move/mesh needs a movement style (linear, rotate)".into()),
         }
     }
 

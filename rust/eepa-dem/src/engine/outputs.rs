@@ -51,16 +51,16 @@ impl Engine {
         }
         let groupbit = self.groupbit(arg(args, 1, "dump ID group style N file columns")?)?;
         let mut d = DumpCustom::parse(args, groupbit)?;
-        if d.style == crate::output::dump::DumpStyle::MeshStl {
+        if matches!(d.style, crate::output::dump::DumpStyle::MeshStl | crate::output::dump::DumpStyle::MeshVtk { .. }) {
             if d.names.is_empty() {
                 // Every mesh fix defined so far (LIGGGHTS: the fixes of style mesh/surface*).
                 d.names = self.scene.meshes.iter().map(|m| m.fix_id.clone()).collect();
                 if d.names.is_empty() {
-                    self.out.warning("Dump mesh/stl cannot find any fix of type 'mesh/surface' to dump");
+                    self.out.warning(&format!("Dump {} cannot find any fix of type 'mesh/surface' to dump", args[2]));
                 }
             }
             if let Some(m) = d.names.iter().find(|m| self.scene.mesh_index(m).is_none()) {
-                return Err(format!("Illegal dump mesh/stl command, unknown keyword or mesh '{m}'"));
+                return Err(format!("Illegal dump {} command, unknown keyword or mesh '{m}'", args[2]));
             }
         }
         for (cid, col) in d.compute_columns() {

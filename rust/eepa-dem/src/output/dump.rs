@@ -60,6 +60,10 @@ pub enum DumpStyle {
     Vtk { xml: bool },
     /// `mesh/stl`: the meshes (mesh fix IDs in `names`) as one ASCII STL file per snapshot.
     MeshStl,
+    /// `mesh/gran/VTK` (also `mesh/vtk`): the meshes (IDs in `names`) as one legacy VTK poly
+    /// data file per snapshot, with per-triangle `stress` (normal and shear stress) and/or
+    /// `wear`.
+    MeshVtk { stress: bool, wear: bool },
 }
 
 pub struct DumpCustom {
@@ -100,9 +104,39 @@ impl DumpCustom {
                 DumpStyle::Vtk { xml }
             }
             "mesh/stl" => DumpStyle::MeshStl,
-            other => return Err(format!("dump style '{other}' is not supported (custom, custom/vtk, mesh/stl)")),
+            "mesh/gran/VTK" | "mesh/vtk" => DumpStyle::MeshVtk { stress: false, wear: false },
+            other => return Err(format!("dump style '{other}' is not supported (custom, custom/vtk, mesh/stl, mesh/gran/VTK)")),
         };
         let every = crate::scene::parse::positive(&args[3], "dump interval")? as u64;
+        if let DumpStyle::MeshVtk { .. } = style {
+            if !path.ends_with(".vtk") {
+                return Err(format!("dump {}: file '{path}' must end in .vtk (legacy VTK; eepa-dem writes no .vtp/.pvtp meshes)", args[2]));
+            }
+            let (mut stress, mut wear) = (false, false);
+            let mut meshes = Vec::new();
+            let mut k = 5;
+            while k < args.len() {
+                match args[k].as_str() {
+                    "stress" => stress = true,
+                    "wear" => wear = true,
+                    "output" => {
+                        if args.get(k + 1).map(|s| s.as_str()) != Some("face") {
+                            return Err("dump mesh/gran/VTK: only 'output face' is supported".into());
+                        }
+                        k += 1;
+                    }
+                    w @ ("stresscomponents" | "id" | "vel" | "temp" | "owner" | "area" | "aedges" | "acorners" | "index" | "nneighs" | "liquid" | "distaa") => {
+                        return Err(format!("dump mesh/gran/VTK quantity '{w}' is not supported (stress, wear)"));
+                    }
+                    id => meshes.push(id.to_string()),
+                }
+                k += 1;
+            }
+            if !(stress || wear) {
+                return Err("Dump mesh/vtk: No dump quantity selected".into());
+            }
+            return Ok(DumpCustom::of_meshes(&args[0], groupbit, DumpStyle::MeshVtk { stress, wear }, every, path, meshes));
+        }
         if style == DumpStyle::MeshStl {
             if !path.contains('*') {
                 return Err("You should use a filename like 'dump*.stl' for the 'mesh/stl' command to produce one file per time-step".into());
@@ -116,20 +150,7 @@ impl DumpCustom {
                     id => meshes.push(id.to_string()),
                 }
             }
-            return Ok(DumpCustom {
-                id: args[0].clone(),
-                groupbit,
-                style,
-                every,
-                path,
-                names: meshes,
-                columns: Vec::new(),
-                formats: None,
-                sort_id: false,
-                first: false,
-                file: None,
-                last_step: None,
-            });
+            return Ok(DumpCustom::of_meshes(&args[0], groupbit, style, every, path, meshes));
         }
         let columns = args[5..].iter().map(|c| Column::parse(c)).collect::<Result<Vec<_>, _>>()?;
         let file = match style {
@@ -139,7 +160,7 @@ impl DumpCustom {
                 }
                 Some(BufWriter::new(File::create(&path).map_err(|e| format!("cannot open dump file '{path}': {e}"))?))
             }
-            DumpStyle::MeshStl => None,
+            DumpStyle::MeshStl | DumpStyle::MeshVtk { .. } => None,
             DumpStyle::Vtk { .. } => {
                 if columns.is_empty() {
                     return Err("No dump custom/vtk arguments specified".into());
@@ -161,6 +182,24 @@ impl DumpCustom {
             file,
             last_step: None,
         })
+    }
+
+    /// A dump of meshes (no atom columns): mesh fix IDs in `names`.
+    fn of_meshes(id: &str, groupbit: u32, style: DumpStyle, every: u64, path: String, meshes: Vec<String>) -> DumpCustom {
+        DumpCustom {
+            id: id.to_string(),
+            groupbit,
+            style,
+            every,
+            path,
+            names: meshes,
+            columns: Vec::new(),
+            formats: None,
+            sort_id: false,
+            first: false,
+            file: None,
+            last_step: None,
+        }
     }
 
     /// `dump_modify ID keyword value ...`.
@@ -224,6 +263,9 @@ impl DumpCustom {
         if self.style == DumpStyle::MeshStl {
             return self.write_stl(scene, step);
         }
+        if let DumpStyle::MeshVtk { stress, wear } = self.style {
+            return self.write_mesh_vtk(scene, step, stress, wear);
+        }
         let p = &scene.particles;
         let mut members: Vec<usize> = (0..p.len()).filter(|&i| p.mask[i] & self.groupbit != 0).collect();
         if self.sort_id {
@@ -246,8 +288,51 @@ impl DumpCustom {
         match self.style {
             DumpStyle::Custom => self.write_text(scene, step, &table),
             DumpStyle::Vtk { xml } => self.write_vtk(scene, step, &table, xml),
-            DumpStyle::MeshStl => Ok(()),
+            DumpStyle::MeshStl | DumpStyle::MeshVtk { .. } => Ok(()),
         }
+    }
+
+    /// The meshes as legacy VTK poly data: three points per triangle, one polygon each, and
+    /// the cell data asked for (`normal_stress_average`, `shear_stress_average`, `wear`, as
+    /// LIGGGHTS names them; 0 where a mesh does not track the quantity).
+    fn write_mesh_vtk(&mut self, scene: &Scene, step: u64, stress: bool, wear: bool) -> Result<(), String> {
+        let num = |v: f64| eepa_deck::format_g(v, 17);
+        let mut meshes = Vec::new();
+        for id in &self.names {
+            meshes.push(&scene.meshes[scene.mesh_index(id).ok_or_else(|| format!("dump {}: mesh fix '{id}' is gone", self.id))?]);
+        }
+        let ntri: usize = meshes.iter().map(|m| m.tris.len()).sum();
+        let mut s = format!("# vtk DataFile Version 3.0\neepa-dem dump {} step {step}\nASCII\nDATASET POLYDATA\nPOINTS {} double\n", self.id, 3 * ntri);
+        for m in &meshes {
+            for t in &m.tris {
+                for n in &t.node {
+                    s.push_str(&format!("{} {} {}\n", num(n[0]), num(n[1]), num(n[2])));
+                }
+            }
+        }
+        s.push_str(&format!("POLYGONS {ntri} {}\n", 4 * ntri));
+        for k in 0..ntri {
+            s.push_str(&format!("3 {} {} {}\n", 3 * k, 3 * k + 1, 3 * k + 2));
+        }
+        s.push_str(&format!("CELL_DATA {ntri}\n"));
+        let mut array = |name: &str, value: &dyn Fn(&crate::scene::mesh::Mesh, usize) -> f64| {
+            s.push_str(&format!("SCALARS {name} double 1\nLOOKUP_TABLE default\n"));
+            for m in &meshes {
+                for k in 0..m.tris.len() {
+                    s.push_str(&num(value(m, k)));
+                    s.push('\n');
+                }
+            }
+        };
+        if stress {
+            array("normal_stress_average", &|m, k| m.sigma_n.get(k).copied().unwrap_or(0.0));
+            array("shear_stress_average", &|m, k| m.sigma_t.get(k).copied().unwrap_or(0.0));
+        }
+        if wear {
+            array("wear", &|m, k| m.wear.as_ref().and_then(|w| w.total.get(k)).copied().unwrap_or(0.0));
+        }
+        let (path, _) = vtk_paths(&self.path, step);
+        write_whole(&path, &s)
     }
 
     /// DumpMeshSTL: every triangle's normal and nodes with `%g`, mesh by mesh.

@@ -185,6 +185,16 @@ pub struct Mesh {
     torque_old: Vec3,
     /// `force`/`torque` are complete for this step (after final_integrate).
     updated: bool,
+    /// `mesh/surface/stress`: each triangle's force this step, N, and its normal and shear
+    /// stress at the end of the step, Pa (MeshModuleStress::calc_total_force).
+    pub tri_force: Vec<Vec3>,
+    pub sigma_n: Vec<f64>,
+    pub sigma_t: Vec<f64>,
+    /// `wear finnie`: the wear model's state.
+    pub wear: Option<Wear>,
+    /// Node velocities of a rotating mesh (`move/mesh rotate`), per triangle and node, m/s;
+    /// `None` while at rest or moving with one velocity.
+    pub node_velocity: Option<Vec<[Vec3; 3]>>,
     /// `surface_vel`: each triangle's node velocity, m/s (the nodes do not move).
     pub surface_velocity: Option<Vec<Vec3>>,
     /// The mesh's own random stream (MultiNodeMesh::random_, seeded 179424799 for every
@@ -253,7 +263,12 @@ impl Mesh {
             force_old: [0.0; 3],
             torque_old: [0.0; 3],
             updated: false,
+            tri_force: Vec::new(),
+            sigma_n: Vec::new(),
+            sigma_t: Vec::new(),
+            wear: None,
             surface_velocity: None,
+            node_velocity: None,
             random: RanPark::new(MESH_SEED),
         })
     }
@@ -281,29 +296,45 @@ impl Mesh {
     /// `rotate axis X Y Z angle A` at load time (FixMesh::rotateMesh): about the axis through
     /// the origin by A degrees, with LIGGGHTS' π (3.14159265) and its quaternion products.
     pub fn rotate_at_load(&mut self, axis: Vec3, degrees: f64) {
-        let phi = degrees * 3.14159265 / 180.0;
-        let unit = div(axis, mag(axis));
-        let (c, s) = ((phi * 0.5).cos(), (phi * 0.5).sin());
-        let q = [c, unit[0] * s, unit[1] * s, unit[2] * s];
-        let conj = [q[0], -q[1], -q[2], -q[3]];
-        // MathExtra::quatquat.
-        let mul = |a: [f64; 4], b: [f64; 4]| -> [f64; 4] {
-            [
-                a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
-                a[0] * b[1] + b[0] * a[1] + a[2] * b[3] - a[3] * b[2],
-                a[0] * b[2] + b[0] * a[2] + a[3] * b[1] - a[1] * b[3],
-                a[0] * b[3] + b[0] * a[3] + a[1] * b[2] - a[2] * b[1],
-            ]
-        };
+        self.rotate_nodes(rotation(axis, degrees * 3.14159265 / 180.0), [0.0; 3]);
+    }
+
+    /// MultiNodeMesh::rotate(dQ, origin): every node about `origin` by the unit quaternion
+    /// `q`, the centres again from the nodes (the bounding radii are a rotation's invariant).
+    pub fn rotate_nodes(&mut self, q: [f64; 4], origin: Vec3) {
+        let shift = dot(origin, origin) > 0.0;
         for t in &mut self.tris {
             let mut center = [0.0; 3];
             for n in &mut t.node {
-                let r = mul(mul(q, [0.0, n[0], n[1], n[2]]), conj);
-                *n = [r[1], r[2], r[3]];
+                let p = if shift { sub(*n, origin) } else { *n };
+                let r = quat_rotate(q, p);
+                *n = if shift { [r[0] + origin[0], r[1] + origin[1], r[2] + origin[2]] } else { r };
                 center = [n[0] + center[0], n[1] + center[1], n[2] + center[2]];
             }
-            // The bounding radius is a rotation's invariant: LIGGGHTS keeps it.
             t.center = div(center, 3.0);
+        }
+    }
+
+    /// Turn the stored edge vectors, edge normals and normals with `q` (TrackingMesh::rotate:
+    /// they are properties of frame 'scale_trans_invariant'; a rebuild recomputes them from
+    /// the nodes, [`Mesh::refresh_surface`]).
+    pub fn rotate_properties(&mut self, q: [f64; 4]) {
+        for t in &mut self.tris {
+            for k in 0..3 {
+                t.edge_vec[k] = quat_rotate(q, t.edge_vec[k]);
+                t.edge_norm[k] = quat_rotate(q, t.edge_norm[k]);
+            }
+            t.normal = quat_rotate(q, t.normal);
+        }
+    }
+
+    /// The square of the largest node speed this step, m²/s².
+    pub fn max_node_speed_sq(&self) -> f64 {
+        let sq = |v: &Vec3| dot(*v, *v);
+        match (&self.node_velocity, self.velocity) {
+            (Some(nv), _) => nv.iter().flatten().map(sq).fold(0.0, f64::max),
+            (None, Some(v)) => sq(&v),
+            (None, None) => 0.0,
         }
     }
 
@@ -614,6 +645,10 @@ impl Mesh {
     /// Velocity of the mesh at a point of triangle `t` with barycentric coordinates `bary`,
     /// m/s, as LIGGGHTS interpolates the node velocities.
     pub fn velocity_at(&self, t: usize, bary: [f64; 3]) -> Vec3 {
+        if let Some(nv) = &self.node_velocity {
+            let v = &nv[t];
+            return [0, 1, 2].map(|i| bary[0] * v[0][i] + bary[1] * v[1][i] + bary[2] * v[2][i]);
+        }
         let v = match (self.velocity, &self.surface_velocity) {
             (Some(v), _) => v,
             (None, Some(per_tri)) => per_tri[t],
@@ -725,26 +760,70 @@ impl Mesh {
     }
 
     /// Start of a step's force evaluation (mesh_module_stress pre_force).
-    pub fn begin_forces(&mut self) {
-        self.force_old = self.force;
-        self.torque_old = self.torque;
-        self.force = [0.0; 3];
-        self.torque = [0.0; 3];
-        self.updated = false;
+    ///
+    /// At a run's set-up (`step` false) LIGGGHTS' stress module is not called before the
+    /// forces (it has no setup_pre_force): the totals keep the last step's and the set-up's
+    /// forces add to them, so the thermo row of a second run's set-up shows them doubled.
+    pub fn begin_forces(&mut self, step: bool) {
+        if step {
+            self.force_old = self.force;
+            self.torque_old = self.torque;
+            self.force = [0.0; 3];
+            self.torque = [0.0; 3];
+            self.updated = false;
+        }
+        if self.stress {
+            // Per-triangle forces and this step's wear are reverse-communicated properties,
+            // which LIGGGHTS clears before every force evaluation.
+            self.tri_force.clear();
+            self.tri_force.resize(self.tris.len(), [0.0; 3]);
+            if let Some(w) = self.wear.as_mut() {
+                w.step.clear();
+                w.step.resize(self.tris.len(), 0.0);
+            }
+        }
     }
 
-    /// A particle at `x` pushed the mesh: `force_on_particle` is what the contact added to the
-    /// particle's force, `delta` the vector from its centre to the contact point.
-    pub fn add_contribution(&mut self, x: Vec3, delta: Vec3, force_on_particle: Vec3) {
+    /// A particle pushed triangle `t` (MeshModuleStress::add_particle_contribution): at `x`
+    /// with velocity `v` and type `kind`; `force_on_particle` is what the contact added to the
+    /// particle's force, `delta` the vector from its centre to the contact point, `v_wall` the
+    /// mesh's velocity there.
+    #[allow(clippy::too_many_arguments)]
+    pub fn add_contribution(&mut self, t: usize, x: Vec3, v: Vec3, kind: u32, delta: Vec3, force_on_particle: Vec3, v_wall: Vec3, dt: f64) {
         if !self.stress {
             return;
         }
         let frc = [-force_on_particle[0], -force_on_particle[1], -force_on_particle[2]];
         let contact = [x[0] + delta[0], x[1] + delta[1], x[2] + delta[2]];
+        if let Some(f) = self.tri_force.get_mut(t) {
+            *f = [f[0] + frc[0], f[1] + frc[1], f[2] + frc[2]];
+        }
         self.force = [self.force[0] + frc[0], self.force[1] + frc[1], self.force[2] + frc[2]];
         let arm = sub(contact, self.reference_point);
-        let t = cross(arm, frc);
-        self.torque = [self.torque[0] + t[0], self.torque[1] + t[1], self.torque[2] + t[2]];
+        let torque = cross(arm, frc);
+        self.torque = [self.torque[0] + torque[0], self.torque[1] + torque[1], self.torque[2] + torque[2]];
+        let Some(wear) = self.wear.as_mut() else { return };
+        let tri = &self.tris[t];
+        let c = sub(contact, x);
+        let v_rel = sub(v, v_wall);
+        if dot(c, v_rel) < 0.0 {
+            return;
+        }
+        let speed = mag(v_rel);
+        if 0.0000001 > speed {
+            return;
+        }
+        let sin_gamma = (dot(v_rel, tri.normal).abs() / speed).min(1.0);
+        let cos_gamma = (mag(cross(v_rel, tri.normal)).abs() / speed).min(1.0);
+        let mut e = if cos_gamma < 0.0001 || 3.0 * sin_gamma > cos_gamma {
+            0.33333 * cos_gamma * cos_gamma
+        } else {
+            2.0 * sin_gamma * cos_gamma - 3.0 * sin_gamma * sin_gamma
+        };
+        e *= 2.0 * wear.k_finnie[kind as usize - 1] * speed * mag(frc);
+        if let Some(s) = wear.step.get_mut(t) {
+            *s += e * dt / tri.area();
+        }
     }
 
     /// The moving state a restart keeps: node positions, centres and bounding radii exactly
@@ -764,6 +843,13 @@ impl Mesh {
             w.vec3(v);
         }
         w.bool(self.updated);
+        // `wear finnie`: the sums so far (LIGGGHTS restarts its "wear" property).
+        if let Some(wear) = &self.wear {
+            w.u64(wear.total.len() as u64);
+            for &v in &wear.total {
+                w.f64(v);
+            }
+        }
     }
 
     /// Take the state [`Mesh::save_state`] wrote; the mesh must have the same triangles.
@@ -789,13 +875,39 @@ impl Mesh {
         self.force_old = r.vec3()?;
         self.torque_old = r.vec3()?;
         self.updated = r.bool()?;
+        if let Some(wear) = self.wear.as_mut() {
+            let n = r.u64()? as usize;
+            wear.total = (0..n).map(|_| r.f64()).collect::<Result<_, _>>()?;
+        }
         self.nodes_at_build.clear();
         Ok(())
     }
 
-    /// End of the step (final_integrate): the totals are complete.
+    /// End of the step (final_integrate): the totals are complete, the step's wear is added,
+    /// and the triangles' stresses are |F·n| / A and |F − (F·n) n| / A.
     pub fn finish_forces(&mut self) {
         self.updated = true;
+        if !self.stress || self.tri_force.len() != self.tris.len() {
+            return;
+        }
+        if let Some(w) = self.wear.as_mut() {
+            w.total.resize(self.tris.len(), 0.0);
+            for (total, step) in w.total.iter_mut().zip(w.step.iter_mut()) {
+                *total += *step;
+                *step = 0.0;
+            }
+        }
+        self.sigma_n.resize(self.tris.len(), 0.0);
+        self.sigma_t.resize(self.tris.len(), 0.0);
+        for (k, t) in self.tris.iter().enumerate() {
+            let inv_area = 1.0 / t.area();
+            let f = self.tri_force[k];
+            let n = t.normal;
+            let normal = dot(f, n);
+            let tangential = sub(f, [n[0] * normal, n[1] * normal, n[2] * normal]);
+            self.sigma_n[k] = normal.abs() * inv_area;
+            self.sigma_t[k] = mag(tangential).abs() * inv_area;
+        }
     }
 
     /// The fix's global vector, 1-based: force 1–3, torque 4–6, reference point 7–9.
@@ -810,7 +922,38 @@ impl Mesh {
     }
 }
 
-/// LIGGGHTS' compDouble.
+/// The unit quaternion of a rotation by `angle` (rad) about `axis` (MultiNodeMesh::rotate:
+/// the axis normalised as vectorScalarDiv3D does).
+pub fn rotation(axis: Vec3, angle: f64) -> [f64; 4] {
+    let unit = div(axis, mag(axis));
+    let (c, s) = ((angle * 0.5).cos(), (angle * 0.5).sin());
+    [c, unit[0] * s, unit[1] * s, unit[2] * s]
+}
+
+/// MathExtraLiggghts::vec_quat_rotate: q (0, v) q*, with MathExtra::quatquat's products.
+pub fn quat_rotate(q: [f64; 4], v: Vec3) -> Vec3 {
+    let mul = |a: [f64; 4], b: [f64; 4]| -> [f64; 4] {
+        [
+            a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
+            a[0] * b[1] + b[0] * a[1] + a[2] * b[3] - a[3] * b[2],
+            a[0] * b[2] + b[0] * a[2] + a[3] * b[1] - a[1] * b[3],
+            a[0] * b[3] + b[0] * a[3] + a[1] * b[2] - a[2] * b[1],
+        ]
+    };
+    let r = mul(mul(q, [0.0, v[0], v[1], v[2]]), [q[0], -q[1], -q[2], -q[3]]);
+    [r[1], r[2], r[3]]
+}
+
+/// `wear finnie` (mesh_module_stress.cpp): Finnie's erosion, per triangle.
+#[derive(Clone, Debug, Default)]
+pub struct Wear {
+    /// `k_finnie` of the mesh's wall type with each particle type (index type − 1).
+    pub k_finnie: Vec<f64>,
+    /// This step's increments, and the sums so far (per triangle).
+    pub step: Vec<f64>,
+    pub total: Vec<f64>,
+}
+
 /// SurfaceMesh::searchElementByAreaAcc: the triangle whose accumulated-area interval holds
 /// `area`, by bisection.
 fn search_by_area(acc: &[f64], area: f64, lo: usize, hi: usize) -> usize {
@@ -832,6 +975,7 @@ fn search_by_area(acc: &[f64], area: f64, lo: usize, hi: usize) -> usize {
     }
 }
 
+/// LIGGGHTS' compDouble.
 fn comp_double(a: f64, b: f64, prec: f64) -> bool {
     if a == b {
         return true;
@@ -918,13 +1062,57 @@ mod tests {
         let mut m = square();
         m.stress = true;
         m.reference_point = [0.0, 0.0, 1.0];
-        m.begin_forces();
-        m.add_contribution([1.0, 0.0, 0.5], [0.0, 0.0, -0.5], [0.0, 0.0, 2.0]);
+        m.begin_forces(true);
+        m.add_contribution(0, [1.0, 0.0, 0.5], [0.0; 3], 1, [0.0, 0.0, -0.5], [0.0, 0.0, 2.0], [0.0; 3], 1e-6);
         assert_eq!(m.vector(3).unwrap(), 0.0);
         m.finish_forces();
         assert_eq!(m.vector(3).unwrap(), -2.0);
         // r = (1, 0, -1), F = (0, 0, -2): τ = r × F = (0, 2, 0).
         assert_eq!(m.vector(5).unwrap(), 2.0);
         assert_eq!(m.vector(9).unwrap(), 1.0);
+        // A run's set-up adds onto the last step's totals (LIGGGHTS' stress module has no
+        // setup_pre_force).
+        m.begin_forces(false);
+        m.add_contribution(0, [1.0, 0.0, 0.5], [0.0; 3], 1, [0.0, 0.0, -0.5], [0.0, 0.0, 2.0], [0.0; 3], 1e-6);
+        assert_eq!(m.vector(3).unwrap(), -4.0);
+    }
+
+    #[test]
+    fn a_load_time_rotation_turns_the_nodes_and_a_quarter_turn_about_z_swaps_x_and_y() {
+        let mut m = square();
+        let before: Vec<[Vec3; 3]> = m.tris.iter().map(|t| t.node).collect();
+        m.rotate_at_load([0.0, 0.0, 2.0], 90.0);
+        for (t, old) in m.tris.iter().zip(&before) {
+            for k in 0..3 {
+                // (x, y) → (−y, x), to LIGGGHTS' π of 3.14159265.
+                assert!((t.node[k][0] + old[k][1]).abs() < 1e-8 && (t.node[k][1] - old[k][0]).abs() < 1e-8, "{:?} from {:?}", t.node[k], old[k]);
+                assert_eq!(t.node[k][2], old[k][2]);
+            }
+        }
+    }
+
+    #[test]
+    fn surface_velocity_is_the_tangential_part_at_full_speed() {
+        let mut m = square();
+        m.set_surface_velocity([3.0, 0.0, 4.0]);
+        let n = m.tris[0].normal;
+        let v = m.velocity_at(0, [1.0, 0.0, 0.0]);
+        assert!((dot(v, n)).abs() < 1e-12, "{v:?} is not in the plane of {n:?}");
+        assert!((mag(v) - 5.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn random_points_lie_on_the_mesh_and_cover_both_triangles_by_area() {
+        let mut m = square();
+        let mut hits = [0usize; 2];
+        for _ in 0..2000 {
+            let p = m.random_point();
+            assert!(m.is_on_surface(p), "{p:?}");
+            let c0 = m.tris[0].center;
+            let c1 = m.tris[1].center;
+            let d = |c: Vec3| dot(sub(p, c), sub(p, c));
+            hits[(d(c1) < d(c0)) as usize] += 1;
+        }
+        assert!(hits[0] > 800 && hits[1] > 800, "{hits:?}");
     }
 }

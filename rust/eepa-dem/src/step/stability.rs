@@ -163,8 +163,7 @@ fn next_growth(view: &View, min_mass: f64) -> (f64, f64) {
         .scene
         .meshes
         .iter()
-        .filter_map(|m| m.velocity)
-        .map(|v| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt())
+        .map(|m| m.max_node_speed_sq().sqrt())
         .fold(0.0, f64::max);
     let growth = (2.0 * speed + mesh_speed) * dt;
     // A NaN velocity is the finiteness check's to report; here it only forces a check.

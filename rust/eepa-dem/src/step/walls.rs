@@ -141,7 +141,7 @@ pub fn mesh_wall<K: ContactKernel, T: Tally<K>>(
             *b += c.rolling_bound_i;
         }
         let f_pw = [p.f[i][0] - f_old[0], p.f[i][1] - f_old[1], p.f[i][2] - f_old[2]];
-        mesh.add_contribution(p.x[i], tc.delta, f_pw);
+        mesh.add_contribution(t, p.x[i], p.v[i], p.kind[i], tc.delta, f_pw, v_wall, dt);
     }
     // cleanUpContacts
     for slots in contacts.iter_mut() {

@@ -113,7 +113,7 @@ impl CheckTimestep {
             .meshes
             .iter()
             .filter(|m| m.moving)
-            .map(|m| m.velocity.map_or(0.0, |v| v[0] * v[0] + v[1] * v[1] + v[2] * v[2]))
+            .map(|m| m.max_node_speed_sq())
             .fold(0.0, f64::max);
         let v_rel = (2.0 * vmax_sq.sqrt()).max(vmax_sq.sqrt() + mesh_sq.sqrt());
         let mut hertz = 1000000.0;

@@ -35,12 +35,37 @@ impl Fix for MeshSurface {
             "mesh/surface"
         }
     }
+    /// Every run's set-up recalculates the surface properties from the nodes
+    /// (FixMesh::setup_pre_force → pbcExchangeBorders(1)); `wear finnie` reads `k_finnie`
+    /// (peratomtypepair) of the mesh's type with every type.
+    fn init(&mut self, ctx: &mut FixContext) -> Result<(), String> {
+        let Some(k) = ctx.scene.mesh_index(&self.id) else { return Ok(()) };
+        ctx.scene.meshes[k].refresh_surface();
+        if ctx.scene.meshes[k].wear.is_none() {
+            return Ok(());
+        }
+        let n = ctx.scene.domain()?.ntypes;
+        let table = ctx.scene.properties.per_type_pair("k_finnie", n, &format!("fix {} mesh/surface/stress wear finnie", self.id))?;
+        let mesh = &mut ctx.scene.meshes[k];
+        let row = mesh.wall_type as usize - 1;
+        if let Some(w) = mesh.wear.as_mut() {
+            w.k_finnie = table[row * n..(row + 1) * n].to_vec();
+        }
+        Ok(())
+    }
     fn wants_rebuild(&self, _ctx: &FixContext) -> bool {
         self.rebuild_pending
     }
     fn post_rebuild(&mut self, ctx: &mut FixContext) {
         if let Some(k) = ctx.scene.mesh_index(&self.id) {
-            ctx.scene.meshes[k].store_nodes();
+            let mesh = &mut ctx.scene.meshes[k];
+            // At a rebuild a moving mesh's surface properties, and every mesh's in a changing
+            // box, are recalculated from the nodes (FixMesh::pre_force → pbcExchangeBorders(0)
+            // → refreshOwned).
+            if mesh.moving || ctx.scene.domain.as_ref().is_some_and(|d| d.shrink_wrapped()) {
+                mesh.refresh_surface();
+            }
+            mesh.store_nodes();
         }
         self.rebuild_pending = false;
     }
@@ -50,7 +75,7 @@ impl Fix for MeshSurface {
             if mesh.moved_too_far(ctx.skin) {
                 self.rebuild_pending = true;
             }
-            mesh.begin_forces();
+            mesh.begin_forces(ctx.update);
         }
     }
     fn final_integrate(&mut self, ctx: &mut FixContext) {
@@ -84,12 +109,21 @@ impl Fix for MeshSurface {
     }
 }
 
-/// `fix ID all move/mesh mesh MESH_ID linear VX VY VZ`.
+/// `fix ID all move/mesh mesh MESH_ID linear VX VY VZ | rotate origin X Y Z axis X Y Z period T`.
 pub struct MoveMesh {
     pub id: String,
     pub mesh_id: String,
-    /// m/s.
-    pub velocity: Vec3,
+    pub motion: Motion,
+}
+
+/// How a `move/mesh` moves its mesh (LIGGGHTS' mesh movers).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Motion {
+    /// MeshMoverLinear: every node at this velocity, m/s.
+    Linear(Vec3),
+    /// MeshMoverRotate: about the axis (unit, as vectorNormalize3D makes it) through the
+    /// origin at ω = 2π / period, rad/s (one move/mesh per mesh, so the origin stays).
+    Rotate { origin: Vec3, axis: Vec3, omega: f64 },
 }
 
 impl Fix for MoveMesh {
@@ -104,23 +138,52 @@ impl Fix for MoveMesh {
         ctx.scene.meshes[k].moving = true;
         // fix move/mesh setup: node velocities are zero until the first initial_integrate.
         ctx.scene.meshes[k].velocity = None;
+        ctx.scene.meshes[k].node_velocity = None;
         Ok(())
     }
     fn initial_integrate(&mut self, ctx: &mut FixContext) {
-        if let Some(k) = ctx.scene.mesh_index(&self.mesh_id) {
-            let v = self.velocity;
-            let dx = [v[0] * ctx.dt, v[1] * ctx.dt, v[2] * ctx.dt];
-            let mesh = &mut ctx.scene.meshes[k];
-            mesh.velocity = Some(v);
-            mesh.translate(dx);
-            // The reference point is a global property of frame 'general': it moves too.
-            let p = mesh.reference_point;
-            mesh.reference_point = [p[0] + dx[0], p[1] + dx[1], p[2] + dx[2]];
+        let Some(k) = ctx.scene.mesh_index(&self.mesh_id) else { return };
+        let mesh = &mut ctx.scene.meshes[k];
+        match self.motion {
+            Motion::Linear(v) => {
+                let dx = [v[0] * ctx.dt, v[1] * ctx.dt, v[2] * ctx.dt];
+                mesh.velocity = Some(v);
+                mesh.translate(dx);
+                // The reference point is a global property of frame 'general': it moves too.
+                let p = mesh.reference_point;
+                mesh.reference_point = [p[0] + dx[0], p[1] + dx[1], p[2] + dx[2]];
+            }
+            Motion::Rotate { origin, axis, omega } => {
+                let q = crate::scene::mesh::rotation(axis, omega * ctx.dt);
+                mesh.rotate_nodes(q, origin);
+                mesh.rotate_properties(q);
+                let r = mesh.reference_point;
+                let arm = [r[0] - origin[0], r[1] - origin[1], r[2] - origin[2]];
+                let turned = crate::scene::mesh::quat_rotate(q, arm);
+                mesh.reference_point = [turned[0] + origin[0], turned[1] + origin[1], turned[2] + origin[2]];
+                // v = 0 + ω × (node − origin), at the nodes' new positions (LIGGGHTS zeroes the
+                // node velocities and adds each mover's; the 0 + turns −0 into +0 as it does).
+                let w = [axis[0] * omega, axis[1] * omega, axis[2] * omega];
+                let o = origin;
+                mesh.node_velocity = Some(
+                    mesh.tris
+                        .iter()
+                        .map(|t| {
+                            t.node.map(|n| {
+                                let r = [n[0] - o[0], n[1] - o[1], n[2] - o[2]];
+                                let v = [w[1] * r[2] - w[2] * r[1], w[2] * r[0] - w[0] * r[2], w[0] * r[1] - w[1] * r[0]];
+                                [0.0 + v[0], 0.0 + v[1], 0.0 + v[2]]
+                            })
+                        })
+                        .collect(),
+                );
+            }
         }
     }
     fn remove(&mut self, scene: &mut Scene) {
         if let Some(k) = scene.mesh_index(&self.mesh_id) {
             scene.meshes[k].velocity = None;
+            scene.meshes[k].node_velocity = None;
             scene.meshes[k].moving = false;
         }
     }
