@@ -15,6 +15,8 @@
 
 use eepa_law::Vec3;
 
+use eepa_law::vector::remove_normal;
+
 use crate::scene::random::RanPark;
 
 /// The seed of every mesh's random stream (multi_node_mesh_I.h).
@@ -195,6 +197,9 @@ pub struct Mesh {
     /// Node velocities of a rotating mesh (`move/mesh rotate`), per triangle and node, m/s;
     /// `None` while at rest or moving with one velocity.
     pub node_velocity: Option<Vec<[Vec3; 3]>>,
+    /// The triangles' areas accumulated in triangle order (SurfaceMesh's areaAcc), m²: kept
+    /// with the edge lengths they come from.
+    area_acc: Vec<f64>,
     /// `surface_vel`: each triangle's node velocity, m/s (the nodes do not move).
     pub surface_velocity: Option<Vec<Vec3>>,
     /// The mesh's own random stream (MultiNodeMesh::random_, seeded 179424799 for every
@@ -248,7 +253,7 @@ impl Mesh {
         if tris.is_empty() {
             return Err(format!("STL file '{path}' has no facets"));
         }
-        Ok(Mesh {
+        let mut mesh = Mesh {
             fix_id: fix_id.to_string(),
             wall_type,
             tris,
@@ -267,10 +272,26 @@ impl Mesh {
             sigma_n: Vec::new(),
             sigma_t: Vec::new(),
             wear: None,
+            area_acc: Vec::new(),
             surface_velocity: None,
             node_velocity: None,
             random: RanPark::new(MESH_SEED),
-        })
+        };
+        mesh.accumulate_areas();
+        Ok(mesh)
+    }
+
+    /// SurfaceMesh's areaAcc from the triangles' current edges.
+    fn accumulate_areas(&mut self) {
+        let mut sum = 0.0;
+        self.area_acc = self
+            .tris
+            .iter()
+            .map(|t| {
+                sum += t.area();
+                sum
+            })
+            .collect();
     }
 
     /// `move dx dy dz` at load time, or one step of `move/mesh linear`.
@@ -349,6 +370,7 @@ impl Mesh {
             }
             t.recompute_bounds();
         }
+        self.accumulate_areas();
     }
 
     /// Edge vectors and lengths, normals, edge normals and obtuse corners again from the
@@ -363,6 +385,7 @@ impl Mesh {
             t.edge_norm = fresh.edge_norm;
             t.obtuse = fresh.obtuse;
         }
+        self.accumulate_areas();
     }
 
     fn nodes_equal(&self, a: Vec3, b: Vec3) -> bool {
@@ -665,8 +688,7 @@ impl Mesh {
             self.tris
                 .iter()
                 .map(|t| {
-                    let along = dot(v, t.normal);
-                    let tangential = sub(v, [t.normal[0] * along, t.normal[1] * along, t.normal[2] * along]);
+                    let tangential = remove_normal(v, t.normal);
                     if mag(tangential) > 0.0 {
                         let unit = div(tangential, mag(tangential));
                         [unit[0] * speed, unit[1] * speed, unit[2] * speed]
@@ -687,15 +709,9 @@ impl Mesh {
     /// A random point on the mesh (TriMesh::generateRandomOwnedGhost): a triangle by area
     /// from the mesh's stream, then barycentric coordinates uniform on it.
     pub fn random_point(&mut self) -> Vec3 {
-        // SurfaceMesh keeps the areas accumulated in triangle order; the total is the last.
-        let mut acc = Vec::with_capacity(self.tris.len());
-        let mut sum = 0.0;
-        for t in &self.tris {
-            sum += t.area();
-            acc.push(sum);
-        }
-        let r = self.random.uniform() * sum;
-        let chosen = search_by_area(&acc, r, 0, acc.len() - 1);
+        let acc = &self.area_acc;
+        let r = self.random.uniform() * acc[acc.len() - 1];
+        let chosen = search_by_area(acc, r, 0, acc.len() - 1);
         let (u, v) = loop {
             let u = self.random.uniform();
             let v = self.random.uniform();
@@ -903,10 +919,8 @@ impl Mesh {
             let inv_area = 1.0 / t.area();
             let f = self.tri_force[k];
             let n = t.normal;
-            let normal = dot(f, n);
-            let tangential = sub(f, [n[0] * normal, n[1] * normal, n[2] * normal]);
-            self.sigma_n[k] = normal.abs() * inv_area;
-            self.sigma_t[k] = mag(tangential).abs() * inv_area;
+            self.sigma_n[k] = dot(f, n).abs() * inv_area;
+            self.sigma_t[k] = mag(remove_normal(f, n)).abs() * inv_area;
         }
     }
 

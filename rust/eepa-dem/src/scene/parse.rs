@@ -36,6 +36,15 @@ pub fn on_off(text: &str, what: &str) -> Result<bool, String> {
     }
 }
 
+/// `yes`/`no` after keyword `args[i]`.
+pub fn yes_no(args: &[String], i: usize) -> Result<bool, String> {
+    match expect_keyword_value(args, i)? {
+        "yes" => Ok(true),
+        "no" => Ok(false),
+        other => Err(format!("expecting 'yes' or 'no' after '{}', got '{other}'", args[i])),
+    }
+}
+
 /// Three numbers starting at `args[i]`.
 pub fn vec3(args: &[String], i: usize, what: &str) -> Result<[f64; 3], String> {
     if args.len() < i + 3 {

@@ -16,7 +16,7 @@ use std::f64::consts::PI;
 
 use eepa_law::native::effective_youngs_modulus;
 
-use crate::scene::parse::{expect_keyword_value, integer, number};
+use crate::scene::parse::{expect_keyword_value, integer, number, yes_no};
 use crate::scene::Scene;
 use crate::step::fix::{Fix, FixContext};
 
@@ -63,17 +63,10 @@ impl CheckTimestep {
             fractions: [0.0; 3],
         };
         i += 3;
-        let yes_no = |i: usize| -> Result<bool, String> {
-            match expect_keyword_value(args, i)? {
-                "yes" => Ok(true),
-                "no" => Ok(false),
-                _ => Err(format!("fix check/timestep/gran: expecting 'yes' or 'no' after '{}'", args[i])),
-            }
-        };
         while i < args.len() {
             match args[i].as_str() {
-                "warn" => f.warn = yes_no(i)?,
-                "error" => f.error = yes_no(i)?,
+                "warn" => f.warn = yes_no(args, i)?,
+                "error" => f.error = yes_no(args, i)?,
                 "vmax" => f.vmax_user = number(expect_keyword_value(args, i)?, "vmax")?,
                 other => return Err(format!("fix check/timestep/gran: unknown keyword '{other}' (warn, error, vmax)")),
             }

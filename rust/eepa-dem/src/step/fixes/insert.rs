@@ -25,7 +25,7 @@ use std::f64::consts::PI;
 
 use eepa_law::Vec3;
 
-use crate::scene::parse::{expect_keyword_value, integer, number, positive};
+use crate::scene::parse::{expect_keyword_value, integer, number, positive, yes_no};
 use crate::scene::random::{check_seed, RanPark};
 use crate::scene::region::Region;
 use crate::scene::{Boundary, Domain, Scene};
@@ -393,13 +393,6 @@ impl Insert {
         };
         let mut have_dist = false;
         let mut i = 2;
-        let yes_no = |args: &[String], i: usize| -> Result<bool, String> {
-            match expect_keyword_value(args, i)? {
-                "yes" => Ok(true),
-                "no" => Ok(false),
-                other => Err(format!("expecting 'yes' or 'no' after '{}', got '{other}'", args[i])),
-            }
-        };
         // fix_insert.cpp's keywords.
         while i < args.len() {
             match args[i].as_str() {
@@ -724,14 +717,7 @@ impl Insert {
             ));
         }
         let Some(target) = self.pack else {
-            if self.ninsert_per == 0.0 {
-                return Err(format!("fix {} {}: ninsert_per == 0", self.id, self.style));
-            }
-            let mut n = (self.ninsert_per + self.rng.uniform()) as usize;
-            if self.ninsert_exists && self.ninserted + n > self.ninsert {
-                n = self.ninsert - self.ninserted;
-            }
-            return Ok(n);
+            return self.ninsert_per_interval();
         };
         let p = &scene.particles;
         let (mut np, mut vol, mut mass) = (0usize, 0.0, 0.0);
@@ -759,6 +745,29 @@ impl Insert {
         };
         self.insertion_ratio = self.insertion_ratio.clamp(0.0, 1.0);
         Ok(n.max(0) as usize)
+    }
+
+    /// FixInsert::calc_ninsert_this (insert/rate/region, insert/stream): int(ninsert_per + u),
+    /// at most what is left to insert.
+    fn ninsert_per_interval(&mut self) -> Result<usize, String> {
+        if self.ninsert_per == 0.0 {
+            return Err(format!("fix {} {}: ninsert_per == 0", self.id, self.style));
+        }
+        let mut n = (self.ninsert_per + self.rng.uniform()) as usize;
+        if self.ninsert_exists && self.ninserted + n > self.ninsert {
+            n = self.ninsert - self.ninserted;
+        }
+        Ok(n)
+    }
+
+    /// An insertion with nothing to insert: a warning where a flow rate asks for spheres, and
+    /// the next insertion's step.
+    fn insert_none(&mut self, ctx: &mut FixContext) -> Result<usize, String> {
+        if self.nflowrate > 0.0 || self.massflowrate > 0.0 {
+            ctx.out.warning("Particle insertion: Inserting no particle - check particle insertion settings");
+        }
+        self.schedule();
+        Ok(0)
     }
 
     fn maxtry(&self, n: usize) -> usize {
@@ -806,11 +815,7 @@ impl Insert {
         }
         let list = self.dist.randomize_list(n);
         if n == 0 {
-            if self.nflowrate > 0.0 || self.massflowrate > 0.0 {
-                ctx.out.warning("Particle insertion: Inserting no particle - check particle insertion settings");
-            }
-            self.schedule();
-            return Ok(0);
+            return self.insert_none(ctx);
         }
         let templates = self.dist.templates.clone();
         let max_r = self.dist.max_radius.max(ctx.scene.particles.max_radius());
@@ -896,23 +901,13 @@ impl Insert {
         if !stream.volume_in_box(&domain) {
             ctx.out.warning("Fix insert/stream: Extruded insertion face extends outside domain, may not insert all particles correctly");
         }
-        if self.ninsert_per == 0.0 {
-            return Err(format!("fix {} {}: ninsert_per == 0", self.id, self.style));
-        }
-        let mut n = (self.ninsert_per + self.rng.uniform()) as usize;
-        if self.ninsert_exists && self.ninserted + n >= self.ninsert {
-            n = self.ninsert.saturating_sub(self.ninserted);
-        }
+        let n = self.ninsert_per_interval()?;
         // distribute_ninsert_this: on one process, with exact numbers, the fraction only
         // has to be measured (and be about 1).
         stream.check_fraction(&mut ctx.scene.meshes[k], &mut self.rng, &domain)?;
         let list = self.dist.randomize_list(n);
         if n == 0 {
-            if self.nflowrate > 0.0 || self.massflowrate > 0.0 {
-                ctx.out.warning("Particle insertion: Inserting no particle - check particle insertion settings");
-            }
-            self.schedule();
-            return Ok(0);
+            return self.insert_none(ctx);
         }
         let max_r = self.dist.max_radius.max(ctx.scene.particles.max_radius());
         let mut near = NearList::new(2.0 * max_r);

@@ -17,11 +17,12 @@
 //!   plus v_n times the time since insertion, with velocity v_n and no spin, force or torque;
 //!   at the release step it takes the deck's velocity (drawn at insertion) and spin.
 
+use eepa_law::vector::{dot, norm, scale, sub};
 use eepa_law::Vec3;
 
 use crate::codec::{Reader, Writer};
 use crate::scene::mesh::Mesh;
-use crate::scene::parse::{expect_keyword_value, integer, number, positive};
+use crate::scene::parse::{expect_keyword_value, integer, number, positive, yes_no};
 use crate::scene::random::RanPark;
 use crate::scene::Domain;
 
@@ -30,24 +31,8 @@ const TINY: f64 = 1e-14;
 /// SMALL_DMBRDR: Domain::is_in_subdomain widens a subdomain side on the box's side by this.
 const SMALL_BORDER: f64 = 1e-8;
 
-fn dot(a: Vec3, b: Vec3) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn mag(a: Vec3) -> f64 {
-    dot(a, a).sqrt()
-}
-
-fn scaled(a: Vec3, s: f64) -> Vec3 {
-    [a[0] * s, a[1] * s, a[2] * s]
-}
-
 fn add(a: Vec3, b: Vec3) -> Vec3 {
     [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
-}
-
-fn sub(a: Vec3, b: Vec3) -> Vec3 {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
 }
 
 /// Domain::is_in_subdomain on one process, where the subdomain is the box: lo ≤ p < hi, with
@@ -131,13 +116,6 @@ impl Stream {
     /// Parse fix_insert_stream.cpp's keywords from `args[i..]`; `mesh_exists` says whether a
     /// mesh fix of that ID exists; `dt` is the time step now.
     pub(super) fn parse(&mut self, args: &[String], mut i: usize, mesh_exists: &dyn Fn(&str) -> bool, dt: f64) -> Result<(), String> {
-        let yes_no = |i: usize| -> Result<bool, String> {
-            match expect_keyword_value(args, i)? {
-                "yes" => Ok(true),
-                "no" => Ok(false),
-                other => Err(format!("expecting 'yes' or 'no' for '{}', got '{other}'", args[i])),
-            }
-        };
         while i < args.len() {
             match args[i].as_str() {
                 "insertion_face" => {
@@ -173,7 +151,7 @@ impl Stream {
                     i += 2;
                 }
                 "parallel" => {
-                    self.parallel = yes_no(i)?;
+                    self.parallel = yes_no(args, i)?;
                     i += 2;
                 }
                 "ntry_mc" => {
@@ -185,7 +163,7 @@ impl Stream {
                     i += 2;
                 }
                 "save_template" => {
-                    if yes_no(i)? {
+                    if yes_no(args, i)? {
                         return Err("fix insert/stream: save_template yes is not supported".into());
                     }
                     i += 2;
@@ -225,16 +203,16 @@ impl Stream {
         }
         let mut normal = face.tris[0].normal;
         if dot(v_insert, normal) < 0.0 {
-            normal = scaled(normal, -1.0);
+            normal = scale(normal, -1.0);
         }
         let along = dot(v_insert, normal);
-        self.v_normal = scaled(normal, along);
+        self.v_normal = scale(normal, along);
         self.normal = normal;
-        if mag(self.v_normal) < 1e-3 {
+        if norm(self.v_normal) < 1e-3 {
             return Err(format!("{WHAT}: insertion velocity projected on face normal is < 1e-3"));
         }
         self.p_ref = face.tris[0].node[0];
-        if mag(v_insert) < 1e-5 {
+        if norm(v_insert) < 1e-5 {
             return Err(format!("{WHAT}: insertion velocity too low"));
         }
         if insert_every.is_none() && self.extrude_length == 0.0 {
@@ -251,7 +229,7 @@ impl Stream {
                 if self.extrude_length < 3.0 * max_r_bound && (all_in || check_overlap) {
                     return Err(format!("{WHAT}: 'extrude_length' is too small (it must be at least 3 times the largest radius, {})", 3.0 * max_r_bound));
                 }
-                let every = ((self.extrude_length + TINY) / (dt * mag(self.v_normal))) as u64;
+                let every = ((self.extrude_length + TINY) / (dt * norm(self.v_normal))) as u64;
                 if every == 0 {
                     return Err(format!("{WHAT}: insertion velocity too high or extrude_length too low"));
                 }
@@ -268,7 +246,7 @@ impl Stream {
                 if duration > every {
                     return Err(format!("{WHAT}: 'duration' > 'insert_every' not allowed"));
                 }
-                self.extrude_length = duration as f64 * dt * mag(self.v_normal);
+                self.extrude_length = duration as f64 * dt * norm(self.v_normal);
                 if self.extrude_length < 2.0 * max_r_bound {
                     return Err(format!("{WHAT}: 'insert_every' or 'vel' is too small, or (bounding) radius of inserted particles too large"));
                 }
@@ -276,7 +254,7 @@ impl Stream {
             }
         };
         let (lo, hi) = face.bounds();
-        let ext = scaled(normal, -self.extrude_length);
+        let ext = scale(normal, -self.extrude_length);
         let (t1, t2) = (add(lo, ext), add(hi, ext));
         self.volume_lo = [0, 1, 2].map(|d| lo[d].min(t1[d]));
         self.volume_hi = [0, 1, 2].map(|d| hi[d].max(t2[d]));
@@ -309,7 +287,7 @@ impl Stream {
         for _ in 0..self.ntry_mc {
             let p = face.random_point();
             let r = -(rng.uniform() * self.extrude_length);
-            let p = add(p, scaled(self.normal, r));
+            let p = add(p, scale(self.normal, r));
             if in_subdomain(domain, p) {
                 n_in += 1;
             }
@@ -355,7 +333,7 @@ impl Stream {
         } else {
             -(rng.uniform() * (self.extrude_max - 2.0 * radius) + radius + self.extrude_min)
         };
-        add(p, scaled(self.normal, r))
+        add(p, scale(self.normal, r))
     }
 
     /// FixInsertStream::is_nearby with the bounding box of getBoundingBox: whether an
@@ -383,7 +361,7 @@ impl Stream {
             if along > self.maxrad || along < -(self.extrude_length + 3.0 * self.maxrad) {
                 return false;
             }
-            let projected = add(x, scaled(self.normal, along));
+            let projected = add(x, scale(self.normal, along));
             face.is_on_surface(projected) && (0..3).all(|d| x[d] >= lo[d] && x[d] <= hi[d])
         })
     }
@@ -392,7 +370,7 @@ impl Stream {
     /// `step` at `x`: when it is released, and the velocity and spin it then takes.
     pub(super) fn freeze(&mut self, k: usize, x: Vec3, step: u64, dt: f64, v: Vec3, omega: Vec3) {
         let along = dot(sub(self.p_ref, x), self.normal);
-        let n_steps = ((along + TINY) / (mag(self.v_normal) * dt)) as i64;
+        let n_steps = ((along + TINY) / (norm(self.v_normal) * dt)) as i64;
         if self.release.len() <= k {
             self.release.resize(k + 1, None);
         }
@@ -418,7 +396,7 @@ impl Stream {
                 continue;
             }
             let elapsed = (step - r.insert_step) as f64 * dt;
-            p.x[i] = add(r.x0, scaled(r.v_integrate, elapsed));
+            p.x[i] = add(r.x0, scale(r.v_integrate, elapsed));
             p.f[i] = [0.0; 3];
             p.torque[i] = [0.0; 3];
             if step == r.release_step {
@@ -499,7 +477,7 @@ impl Stream {
         for (k, r) in self.release.iter_mut().enumerate() {
             let (Some(r), Some(&xk)) = (r.as_mut(), x.get(k)) else { continue };
             if r.release_step > step && step != r.insert_step {
-                let dt_old = mag(sub(xk, r.x0)) / (mag(r.v_integrate) * (step - r.insert_step) as f64);
+                let dt_old = norm(sub(xk, r.x0)) / (norm(r.v_integrate) * (step - r.insert_step) as f64);
                 let ratio = dt_old / dt;
                 r.release_step = step + (ratio * (r.release_step - step) as f64) as i64;
             }
