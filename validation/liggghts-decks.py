@@ -7,7 +7,8 @@ For each deck eepa-dem runs (DECKS below) it runs, N interleaved rounds of: LIGG
 (-threads 1, as LIGGGHTS runs serially), and LIGGGHTS on the deck's twin, whose insertion
 velocity differs by 1e-12 relative, in its last 12 of 53 bits (the scatter a deck's outcome has
 from the last bits of its insertion alone; a change of one bit is absorbed by the first
-additions of the integrator). From the first round it reads:
+additions of the integrator); packing inserts at rest, so its twin moves the insertion
+region's lower x bound by 1e-12 relative instead. From the first round it reads:
   - how long every sphere (by id) is at the same place in both runs, to the 6 significant
     digits of LIGGGHTS' VTK output, dump by dump;
   - how long the thermo output agrees: the last thermo step up to which every thermo row is the same
@@ -51,6 +52,7 @@ DECKS = [
     ("conveyor", "in.conveyor", "hertz, surface_vel belt in an STL box, insert/stream by mass"),
     ("chute_wear", "in.chute_wear", "hertz, STL chute with wear finnie, insert/stream by mass rate, boundary f"),
     ("movingMeshGran", "in.movingMeshGran", "hooke, STL bucket: scale, two rotations, move/mesh linear then rotate"),
+    ("packing", "in.packing", "hertz, insert/pack at rest, fix adapt grows every sphere by an atom-style variable"),
 ]
 ROOT = Path(__file__).resolve().parent.parent
 # LIGGGHTS twins of each deck (insertion velocity times 1 − k·1e-12, k = 1 … TWINS: slower, so that
@@ -93,10 +95,7 @@ def run(engine_cmd, folder, deck, work, twin=0):
     (work / "post").mkdir(exist_ok=True)
     text = (work / deck).read_text()
     if twin:
-        def bump(m):
-            z = float(m.group(3))
-            return f"vel constant {m.group(1)} {m.group(2)} {repr(z * (1.0 - twin * 1e-12))}"
-        new = re.sub(r"vel constant (\S+) (\S+) ([-+0-9.eE]+)", bump, text)
+        new = perturbed(text, twin)
         assert new != text, f"{deck}: no 'vel constant' to perturb"
         (work / deck).write_text(new)
     start = time.monotonic()
@@ -106,6 +105,21 @@ def run(engine_cmd, folder, deck, work, twin=0):
     if out.returncode != 0:
         sys.exit(f"{' '.join(engine_cmd)} -in {deck} failed in {work}:\n{out.stderr[-2000:]}\n{log[-2000:]}")
     return seconds, log
+
+
+def perturbed(text, twin):
+    """The deck with its insertion velocity's z times 1 − twin·1e-12; for spheres inserted at
+    rest (packing), the insertion region's lower x bound instead, which moves every drawn
+    position in its last bits."""
+    def bump(m):
+        z = float(m.group(3))
+        return f"vel constant {m.group(1)} {m.group(2)} {repr(z * (1.0 - twin * 1e-12))}"
+    new = re.sub(r"vel constant (\S+) (\S+) ([-+0-9.eE]+)", bump, text)
+    if re.search(r"vel constant 0\.? 0\.? 0\.?\s", text):
+        def shift(m):
+            return f"{m.group(1)}{repr(float(m.group(2)) * (1.0 - twin * 1e-12))}"
+        new = re.sub(r"(region\s+reg\s+block\s+)(\S+)", shift, text, count=1)
+    return new
 
 
 def outcome(work, deck, log):

@@ -43,6 +43,25 @@ pub trait EvalContext {
         ))
     }
 
+    /// How many atoms an atom-style formula gives values for.
+    fn atom_count(&self) -> Result<usize, String> {
+        Err("atom-style variables are not supported by this engine".into())
+    }
+
+    /// A bare per-atom vector in an atom-style formula (`x`, `vz`, `mass`, `r`, ...): one
+    /// value per atom, in the engine's order.
+    fn atom_vector(&self, name: &str) -> Result<Vec<f64>, String> {
+        Err(format!("atom vector '{name}' is not supported by this engine"))
+    }
+
+    /// `c_ID` or `c_ID[k]` in an atom-style formula: `Some(values)` when it names the
+    /// compute's per-atom vector or column k (one value per atom), `None` when it names a
+    /// global value, which [`EvalContext::compute_value`] gives.
+    fn compute_atom(&self, id: &str, indices: &[usize]) -> Result<Option<Vec<f64>>, String> {
+        let _ = (id, indices);
+        Ok(None)
+    }
+
     /// The current run's step range, or `Err` between runs.
     fn run_progress(&self) -> Result<RunProgress, String> {
         Err("this function can only be used during a run".into())

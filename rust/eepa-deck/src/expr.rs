@@ -207,7 +207,7 @@ const UNSUPPORTED_FUNCTIONS: &[&str] = &[
 
 /// Per-atom vectors LIGGGHTS 3.8 recognises by name; used bare in an equal-style formula they
 /// are an error, with `[ID]` they name one atom's value.
-const ATOM_VECTORS: &[&str] = &[
+pub(crate) const ATOM_VECTORS: &[&str] = &[
     "id", "mass", "type", "x", "y", "z", "vx", "vy", "vz", "fx", "fy", "fz", "omegax", "omegay",
     "omegaz", "tqx", "tqy", "tqz", "r", "density",
 ];
@@ -256,6 +256,13 @@ pub enum Expr {
         /// 1-based indices, zero to two.
         indices: Vec<usize>,
         /// Where the reference starts.
+        column: usize,
+    },
+    /// A bare per-atom vector (`x`, `vz`, `mass`, `r`, ...): only in an atom-style formula.
+    AtomVector {
+        /// The vector's name.
+        name: String,
+        /// Where it starts.
         column: usize,
     },
     /// A bare word that is no function or constant: a thermo keyword (`step`, `dt`, `ke`, ...).
@@ -359,11 +366,18 @@ impl ExprError {
 
 /// Parses an equal-style formula.
 pub fn parse(formula: &str) -> Result<Expr, ExprError> {
+    parse_as(formula, false)
+}
+
+/// Parses an equal-style formula, or with `atom` an atom-style one, where bare per-atom
+/// vectors (`x`, `mass`, `r`, ...) are values rather than errors.
+pub(crate) fn parse_as(formula: &str, atom: bool) -> Result<Expr, ExprError> {
     let mut parser = Parser {
         text: formula,
         bytes: formula.as_bytes(),
         pos: 0,
         nesting: 0,
+        atom,
     };
     let parsed = parser.expression(1)?;
     parser.skip_space();
@@ -400,6 +414,8 @@ struct Parser<'a> {
     pos: usize,
     /// Current recursion depth (parentheses, unary operators, function arguments).
     nesting: usize,
+    /// An atom-style formula: bare per-atom vectors are allowed.
+    atom: bool,
 }
 
 impl Parser<'_> {
@@ -569,7 +585,7 @@ impl Parser<'_> {
         if let Some(name) = word.strip_prefix("v_") {
             if self.peek() == Some(b'[') {
                 return Err(self.error_here(
-                    "v_name[i] needs an atom-style variable, which the mini-solver does not support",
+                    "v_name[i] (one atom's value of an atom-style variable) is not supported by the mini-solver",
                 ));
             }
             return Ok(Parsed::leaf(Expr::Variable {
@@ -587,6 +603,10 @@ impl Parser<'_> {
                     column,
                 }))
             }
+            _ if ATOM_VECTORS.contains(&word) && self.atom => Ok(Parsed::leaf(Expr::AtomVector {
+                name: word.into(),
+                column,
+            })),
             _ if ATOM_VECTORS.contains(&word) => Err(self.error_at(
                 column,
                 format!("Atom vector '{word}' in equal-style variable formula"),
@@ -733,29 +753,29 @@ impl Parser<'_> {
 /// Evaluates formulas against the variables and the engine, tracking which equal-style
 /// variables are being evaluated so that a cycle is an error rather than endless recursion.
 pub(crate) struct Evaluator<'a> {
-    variables: &'a Variables,
-    context: &'a dyn EvalContext,
-    in_progress: Vec<String>,
+    pub(crate) variables: &'a Variables,
+    pub(crate) context: &'a dyn EvalContext,
+    pub(crate) in_progress: Vec<String>,
     /// Evaluation recursion depth summed over all nested variables, bounded by
     /// `MAX_EVAL_DEPTH` so that chains of deep formulas cannot exhaust the stack.
-    depth: usize,
+    pub(crate) depth: usize,
 }
 
 /// A failure inside one formula, before it is tied to the formula's text.
-struct Failure {
-    message: String,
-    column: Option<usize>,
+pub(crate) struct Failure {
+    pub(crate) message: String,
+    pub(crate) column: Option<usize>,
 }
 
 /// A failure raised while evaluating another variable's formula; passed up unchanged.
-enum EvalFailure {
+pub(crate) enum EvalFailure {
     Here(Failure),
     Nested(ExprError),
 }
 
-type EvalResult = Result<f64, EvalFailure>;
+pub(crate) type EvalResult = Result<f64, EvalFailure>;
 
-fn fail(column: usize, message: impl Into<String>) -> EvalFailure {
+pub(crate) fn fail(column: usize, message: impl Into<String>) -> EvalFailure {
     EvalFailure::Here(Failure {
         message: message.into(),
         column: Some(column),
@@ -815,7 +835,7 @@ impl<'a> Evaluator<'a> {
         })
     }
 
-    fn eval(&mut self, expr: &Expr) -> EvalResult {
+    pub(crate) fn eval(&mut self, expr: &Expr) -> EvalResult {
         if self.depth >= MAX_EVAL_DEPTH {
             return Err(EvalFailure::Here(Failure {
                 message:
@@ -858,6 +878,10 @@ impl<'a> Evaluator<'a> {
                 column,
             } => engine(self.context.fix_value(id, indices), *column),
             Expr::Thermo { name, column } => engine(self.context.thermo_keyword(name), *column),
+            Expr::AtomVector { name, column } => Err(fail(
+                *column,
+                format!("Atom vector '{name}' in equal-style variable formula"),
+            )),
             Expr::AtomValue {
                 name,
                 atom_id,
@@ -898,6 +922,10 @@ impl<'a> Evaluator<'a> {
                     .map_err(EvalFailure::Nested)?;
                 Ok(atof(&format_g(exact, 15)))
             }
+            Value::Atom { .. } => Err(fail(
+                column,
+                format!("Atom-style variable '{name}' in equal-style variable formula"),
+            )),
             other => {
                 let number = atof(&other.current_text());
                 finite_or_inf(number, column)
@@ -905,7 +933,7 @@ impl<'a> Evaluator<'a> {
         }
     }
 
-    fn math(&self, function: MathFunction, [a, b, c]: [f64; 3], column: usize) -> EvalResult {
+    pub(crate) fn math(&self, function: MathFunction, [a, b, c]: [f64; 3], column: usize) -> EvalResult {
         use MathFunction::*;
         let value = match function {
             Sqrt if a < 0.0 => return Err(fail(column, "Sqrt of negative value")),
@@ -1055,7 +1083,7 @@ fn truth(condition: bool) -> f64 {
 }
 
 /// One binary operation with LIGGGHTS 3.8's checks.
-fn binary(op: BinaryOp, left: f64, right: f64) -> Result<f64, String> {
+pub(crate) fn binary(op: BinaryOp, left: f64, right: f64) -> Result<f64, String> {
     Ok(match op {
         BinaryOp::Add => left + right,
         BinaryOp::Sub => left - right,
@@ -1079,7 +1107,7 @@ fn binary(op: BinaryOp, left: f64, right: f64) -> Result<f64, String> {
 }
 
 /// NaN is never a result: it is reported where it first appears. Infinity passes, as in C.
-fn finite_or_inf(value: f64, column: usize) -> EvalResult {
+pub(crate) fn finite_or_inf(value: f64, column: usize) -> EvalResult {
     if value.is_nan() {
         Err(fail(column, "result is not a number (NaN)"))
     } else {
@@ -1088,7 +1116,7 @@ fn finite_or_inf(value: f64, column: usize) -> EvalResult {
 }
 
 /// An engine answer, with its error placed at the reference.
-fn engine(answer: Result<f64, String>, column: usize) -> EvalResult {
+pub(crate) fn engine(answer: Result<f64, String>, column: usize) -> EvalResult {
     match answer {
         Ok(value) => finite_or_inf(value, column),
         Err(message) => Err(fail(column, message)),

@@ -71,6 +71,7 @@
 
 #![warn(missing_docs)]
 
+mod atom;
 mod boolean;
 mod cformat;
 mod cli;

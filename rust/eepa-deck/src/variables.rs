@@ -7,7 +7,7 @@ use crate::expr::{Evaluator, ExprError, FormulaKind};
 
 /// Styles LIGGGHTS 3.8 (or later LAMMPS) knows that the mini-solver refuses.
 const UNSUPPORTED_STYLES: &[&str] = &[
-    "atom", "atomfile", "file", "getenv", "world", "universe", "uloop", "python", "internal",
+    "atomfile", "file", "getenv", "world", "universe", "uloop", "python", "internal",
     "format", "vector", "timer",
 ];
 
@@ -22,6 +22,8 @@ pub enum VariableStyle {
     Equal,
     /// One string, redefinable.
     String,
+    /// A formula evaluated for every atom (`variable NAME atom FORMULA`).
+    Atom,
 }
 
 /// A variable's stored value.
@@ -44,6 +46,9 @@ pub(crate) enum Value {
     String {
         text: String,
     },
+    Atom {
+        formula: String,
+    },
 }
 
 impl Value {
@@ -53,6 +58,7 @@ impl Value {
             Value::Loop { .. } => VariableStyle::Loop,
             Value::Equal { .. } => VariableStyle::Equal,
             Value::String { .. } => VariableStyle::String,
+            Value::Atom { .. } => VariableStyle::Atom,
         }
     }
 
@@ -61,7 +67,7 @@ impl Value {
         match self {
             Value::Index { values, current } => values[*current].clone(),
             Value::Loop { current, pad, .. } => format!("{:0width$}", current + 1, width = *pad),
-            Value::Equal { formula } => formula.clone(),
+            Value::Equal { formula } | Value::Atom { formula } => formula.clone(),
             Value::String { text } => text.clone(),
         }
     }
@@ -77,7 +83,7 @@ impl Value {
                 *current += 1;
                 *current < *last
             }
-            Value::Equal { .. } | Value::String { .. } => true,
+            Value::Equal { .. } | Value::String { .. } | Value::Atom { .. } => true,
         }
     }
 }
@@ -137,18 +143,20 @@ impl Variables {
                 }
                 parse_loop(values)?
             }
-            "string" | "equal" => {
+            "string" | "equal" | "atom" => {
                 let [text] = values else {
                     return Err(format!(
                         "Illegal variable command: {style} takes exactly one argument"
                     ));
                 };
-                let value = if style == "string" {
-                    Value::String { text: text.clone() }
-                } else {
-                    Value::Equal {
+                let value = match style {
+                    "string" => Value::String { text: text.clone() },
+                    "equal" => Value::Equal {
                         formula: text.clone(),
-                    }
+                    },
+                    _ => Value::Atom {
+                        formula: text.clone(),
+                    },
                 };
                 if let Some(existing) = self.value(name) {
                     if existing.style() != value.style() {
@@ -206,7 +214,10 @@ impl Variables {
                 Some(_) => {}
             }
         }
-        if matches!(style, Some(VariableStyle::Equal | VariableStyle::String)) {
+        if matches!(
+            style,
+            Some(VariableStyle::Equal | VariableStyle::String | VariableStyle::Atom)
+        ) {
             return Err(format!(
                 "Invalid variable style with next command (variable '{first}')"
             ));
@@ -252,6 +263,15 @@ impl Variables {
                 let value = Evaluator::new(self, context).equal_variable(name, formula)?;
                 Ok(Some(format_g(value, 15)))
             }
+            Some(Value::Atom { .. }) => Err(ExprError {
+                message: format!(
+                    "Substitution for illegal variable: '{name}' is atom-style (one value per atom)"
+                ),
+                formula: format!("${{{name}}}"),
+                column: None,
+                kind: FormulaKind::Equal,
+                via: Vec::new(),
+            }),
             Some(other) => Ok(Some(other.current_text())),
         }
     }
@@ -277,6 +297,25 @@ impl Variables {
                 kind: FormulaKind::Equal,
                 via: Vec::new(),
             }),
+        }
+    }
+
+    /// The per-atom values of atom-style variable `name` (LIGGGHTS's `compute_atom`), one per
+    /// atom in the engine's order.
+    pub fn atom(&self, name: &str, context: &dyn EvalContext) -> Result<Vec<f64>, ExprError> {
+        let error = |message: String| ExprError {
+            message,
+            formula: format!("v_{name}"),
+            column: None,
+            kind: FormulaKind::Equal,
+            via: Vec::new(),
+        };
+        match self.value(name) {
+            Some(Value::Atom { formula }) => {
+                Evaluator::new(self, context).atom_variable(name, formula)
+            }
+            Some(_) => Err(error(format!("Variable '{name}' is not atom-style"))),
+            None => Err(error(format!("Invalid variable name '{name}' (not defined)"))),
         }
     }
 
@@ -427,7 +466,7 @@ mod tests {
     fn unsupported_styles_are_named() {
         let mut variables = Variables::new();
         for style in [
-            "atom", "file", "atomfile", "python", "getenv", "world", "universe", "uloop",
+            "file", "atomfile", "python", "getenv", "world", "universe", "uloop",
         ] {
             let error = variables
                 .define(&words(&format!("v {style} x")))

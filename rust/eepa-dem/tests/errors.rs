@@ -254,3 +254,75 @@ pair_style gran model hertz tangential history\npair_coeff * *\n";
     fails_with_plane(&format!("{stress}dump m all mesh/gran/VTK 100 m_*.vtp stress cad\n"), &["in.deck:19: dump:", "must end in .vtk"]);
     fails_with_plane(&format!("{stress}dump m all mesh/gran/VTK 100 m_*.vtk stress nope\n"), &["in.deck:19: dump:", "mesh 'nope'"]);
 }
+
+#[test]
+fn atom_variables_and_fix_adapt_name_their_errors() {
+    // HEAD and HOOKE are lines 1-18: the lines below start at 19.
+    let head = format!("{HEAD}{HOOKE}");
+    fails_with(&format!("{head}variable d atom 2*r\nvariable q equal v_d\nprint \"${{q}}\"\n"), &["in.deck:21: print:", "Atom-style variable 'd' in equal-style variable formula"]);
+    fails_with(&format!("{head}variable d atom 2*r\nprint \"${{d}}\"\n"), &["in.deck:20: print:", "Substitution for illegal variable: 'd' is atom-style"]);
+    fails_with(&format!("{head}fix grow all adapt 10 atom diameter 0.002\n"), &["in.deck:19: fix:", "needs a variable 'v_NAME'"]);
+    fails_with(&format!("{head}fix grow all adapt 10 pair gran cutoff * * v_c\n"), &["in.deck:19: fix:", "'atom diameter' only"]);
+    let atom = format!("{head}create_atoms 1 single 0 0 0 units box\nset atom 1 diameter 0.001 density 2500\nfix integr all nve/sphere\n");
+    // Lines 19-21 above: the fix is line 22, the run line 23.
+    fails_with(&format!("{atom}fix grow all adapt 10 atom diameter v_nope\nrun 10\n"), &["in.deck:23: run:", "fix grow: variable 'nope' does not exist"]);
+    fails_with(
+        &format!("{atom}variable s string x\nfix grow all adapt 10 atom diameter v_s\nrun 10\n"),
+        &["in.deck:24: run:", "variable 's' is neither equal- nor atom-style"],
+    );
+    fails_with(
+        &format!("{atom}variable d atom 1e-3-step*3e-4\nfix grow all adapt 5 atom diameter v_d\nrun 20\n"),
+        &["in.deck:24: run:", "fix grow adapt: variable d gives atom 1 the diameter -0.000499", "at step 5"],
+    );
+    fails_with(
+        &format!("{atom}compute rad all property/atom radius\nvariable d atom sqrt(c_rad-1)\nfix grow all adapt 5 atom diameter v_d\nrun 20\n"),
+        &["in.deck:25: run:", "Sqrt of negative value in variable formula 'sqrt(c_rad-1)'", "(via v_d)"],
+    );
+}
+
+#[test]
+fn move_mesh_styles_name_their_errors() {
+    // HEAD and HOOKE are lines 1-18, the mesh line 19: the move/mesh line is 20.
+    let head = format!("{HEAD}{HOOKE}fix plate all mesh/surface file plane.stl type 1\n");
+    let fails = |style: &str, expect: &[&str]| fails_with_plane(&format!("{head}fix mv all move/mesh mesh plate {style}\n"), expect);
+    fails("wiggle amplitude 0 0 1e-4 per 0.01", &["in.deck:20: fix:", "Expected keyword 'period' in movement type wiggle, got 'per'"]);
+    fails("wiggle amplitude 0 0 1e-4 period", &["in.deck:20:", "Not enough arguments for movement type wiggle"]);
+    fails("wiggle amplitude 0 0 1e-4 period 0", &["in.deck:20:", "the wiggle period must not be zero"]);
+    fails("riggle origin 0 0 0 axis 0 0 0 period 0.1 amplitude 5", &["in.deck:20:", "the rotation axis must not be zero"]);
+    fails("riggle origin 0 0 0 axis 0 0 1 period 0.1 angle 5", &["in.deck:20:", "Expected keyword 'amplitude' in movement type riggle"]);
+    fails("linear/variable v_vx 0 v_vz", &["in.deck:20:", "Variable name 1 for fix move/mesh linear/variable does not exist"]);
+    fails("linear/variable v_ 0 0", &["in.deck:20:", "linear/variable needs three variables 'v_NAME', got 'v_'"]);
+    fails("viblin axis 0 0 1 order 1 amplitude 1e-4 phase 0 period 0.01", &["in.deck:20:", "move/mesh style 'viblin' is not supported (linear, linear/variable, wiggle, rotate, riggle)"]);
+    fails_with_plane(
+        &format!("{head}variable s string fast\nvariable z equal 0\nfix mv all move/mesh mesh plate linear/variable v_z v_s v_z\n"),
+        &["in.deck:22: fix:", "variable 's' for fix move/mesh linear/variable is not equal-style"],
+    );
+    // A variable that fails during the run stops it at the run line.
+    fails_with_plane(
+        &format!("{head}variable z equal 0\nvariable bad equal 1/(step-3)\nfix mv all move/mesh mesh plate linear/variable v_z v_z v_bad\nrun 10\n"),
+        &["in.deck:23: run:", "fix mv:", "Divide by 0"],
+    );
+}
+
+#[test]
+fn servo_walls_and_mesh_unfix_name_their_errors() {
+    // HEAD and HOOKE are lines 1-18: the mesh line is 19.
+    let head = format!("{HEAD}{HOOKE}");
+    let servo = "fix servo all mesh/surface/stress/servo file plane.stl type 1 com 0 0 0 ctrlPV force axis 0 0 1";
+    fails_with_plane(&format!("{head}{servo} target_val -1\n"), &["in.deck:19: fix:", "please define 'vel_max' for the mesh"]);
+    fails_with_plane(&format!("{head}{servo} target_val -1 vel_max 0.1 mode auto ratio 0.01\n"), &["in.deck:19: fix:", "mode auto", "not supported"]);
+    fails_with_plane(&format!("{head}fix servo all mesh/surface/stress/servo file plane.stl type 1 wear off\n"), &["in.deck:19: fix:", "please define 'ctrlPV'"]);
+    // The time step is 1e-6 s and the skin 0.2 mm: vel_max must stay below 100 m/s.
+    fails_with_plane(
+        &format!("{head}{servo} target_val -1 vel_max 200\nfix wall all wall/gran model hooke/stiffness tangential history mesh n_meshes 1 meshes servo\nrun 1\n"),
+        &["in.deck:21: run:", "vel_max < skin/(2.*dt) required"],
+    );
+    fails_with_plane(
+        &format!("{head}variable zero equal 0\n{servo} target_val v_zero vel_max 1\nfix wall all wall/gran model hooke/stiffness tangential history mesh n_meshes 1 meshes servo\nrun 1\n"),
+        &["in.deck:22: run:", "fix servo:", "target_val variable is 0"],
+    );
+    fails_with_plane(
+        &format!("{head}fix plate all mesh/surface file plane.stl type 1\nfix wall all wall/gran model hooke/stiffness tangential history mesh n_meshes 1 meshes plate\nunfix plate\n"),
+        &["in.deck:21: unfix:", "can not unfix while fix wall/gran command is active on mesh; need to unfix fix wall/gran (wall) first"],
+    );
+}

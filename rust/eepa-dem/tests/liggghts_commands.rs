@@ -46,3 +46,38 @@ fn groups_and_reset_timestep_match_liggghts() {
     assert_eq!(a.len(), 16, "{a:?}");
     assert_eq!(a, b, "thermo step/time/atoms differ");
 }
+
+/// LIGGGHTS' packing tutorial to step 25000: insert/pack, then fix adapt growing every sphere
+/// every 40 steps through an atom-style variable of `compute property/atom radius`. The
+/// growth run keeps the neighbour cutoff of its set-up, so from step 24244 on some pairs of
+/// grown spheres lie in bins the neighbour search does not reach; LIGGGHTS gives them no
+/// force, and eepa-dem must not either. Positions, velocities, radii, forces and masses are
+/// compared bit for bit every 250 steps (the growth changes every radius and mass).
+#[test]
+fn fix_adapt_growth_matches_liggghts_bit_for_bit_past_its_unsearched_pairs() {
+    let path = "/usr/share/doc/liggghts/examples/LIGGGHTS/Tutorials_public/packing/in.packing";
+    let tutorial = std::fs::read_to_string(path)
+        .unwrap_or_else(|e| panic!("{path}: {e}; install LIGGGHTS' tutorials with scripts/install-deps (Debian's liggghts-doc)"));
+    let deck = |file: &str| {
+        let fmt = ["%d"].into_iter().chain(std::iter::repeat("%.17g").take(11)).collect::<Vec<_>>().join(" ");
+        let dump = format!("dump bits all custom 250 {file} id x y z vx vy vz radius fx fy fz mass\ndump_modify bits format \"{fmt}\"\nunfix\t\tins");
+        let text = tutorial.replace("unfix\t\tins", &dump).replace("run\t\t${growts}", "run\t\t24999").replace("run\t\t${relaxts}", "run\t\t0");
+        assert_eq!(text.matches("dump bits").count() + text.matches("run\t\t24999").count() + text.matches("run\t\t0\n").count(), 3, "the tutorial's lines changed");
+        text.replace("post/packing_*.vtk", "packing_*.vtk")
+    };
+    let dir = tempfile::tempdir().unwrap();
+    run_liggghts(dir.path(), &deck("dump.liggghts"));
+    let screen = run_dem(dir.path(), &deck("dump.dem"));
+    let err = String::from_utf8_lossy(&std::fs::read(dir.path().join("log.dem")).unwrap()).into_owned();
+    assert!(err.contains("WARNING: step 24244: spheres have grown past") || screen.contains("WARNING: step 24244"), "no warning about the unsearched pairs");
+    let a = read_dump(&dir.path().join("dump.liggghts"));
+    let b = read_dump(&dir.path().join("dump.dem"));
+    assert_eq!(a.keys().collect::<Vec<_>>(), b.keys().collect::<Vec<_>>(), "the dumps have different steps or atoms");
+    assert_eq!(a.keys().next_back().map(|k| k.0), Some(25000));
+    let differ: Vec<_> = a.iter().filter(|(k, v)| b[k] != **v).map(|(k, _)| *k).collect();
+    assert!(differ.is_empty(), "{} of {} rows differ, the first at step {} atom {}", differ.len(), a.len(), differ[0].0, differ[0].1);
+    // The spheres grew: by 1.0002629^626 = 1.179 from step 1 to step 25000.
+    let first = *b.keys().next().unwrap();
+    let (r0, r1) = (b[&first][6], b[&(25000, first.1)][6]);
+    assert!(first.0 <= 250 && r1 > 1.17 * r0, "radius {r0} at step {} and {r1} at step 25000", first.0);
+}

@@ -44,8 +44,8 @@ fn eepa_dem(dir: &Path, deck: &str) -> std::process::Output {
 }
 
 /// Runs `folder/deck` and checks it ended: every `run` line gave a loop time, and the last
-/// thermo row is at `last_step`.
-fn runs_to_its_end(folder: &str, deck: &str, last_step: u64) {
+/// thermo row is at `last_step`. Returns the run's directory and output.
+fn runs_to_its_end(folder: &str, deck: &str, last_step: u64) -> (tempfile::TempDir, std::process::Output) {
     let dir = tutorial(folder);
     let out = eepa_dem(dir.path(), deck);
     let log = std::fs::read_to_string(dir.path().join("log.dem")).unwrap_or_default();
@@ -60,6 +60,7 @@ fn runs_to_its_end(folder: &str, deck: &str, last_step: u64) {
     assert_eq!(last, Some(last_step), "{folder}/{deck}: the last thermo row");
     let dumps = std::fs::read_dir(dir.path().join("post")).unwrap().count();
     assert!(dumps > 10, "{folder}/{deck}: {dumps} dump files in post/");
+    (dir, out)
 }
 
 #[test]
@@ -143,11 +144,31 @@ fn insert_stream_reset_timestep_follows_liggghts_until_its_frozen_spheres_pass_t
     }
 }
 
-/// The decks eepa-dem does not run yet, each with the line it stops at and what it says.
+/// `packing` grows its spheres with fix adapt and an atom-style variable through a 50000-step
+/// run whose neighbour cutoff stays the one of the spheres before growth. From step 24244 on,
+/// pairs of grown spheres lie in bins LIGGGHTS' search does not reach: neither engine gives
+/// them a contact force (eepa-dem warns), and the thermo rows stay LIGGGHTS' text to step
+/// 40000. Finding those pairs would leave 400 times less kinetic energy at the end of growth
+/// (validation/liggghts-decks.md).
+#[test]
+fn packing_runs_to_its_end_and_misses_the_pairs_liggghts_misses() {
+    let (dir, out) = runs_to_its_end("packing", "in.packing", 70001);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("WARNING: step 24244: spheres have grown past this run's neighbour cutoff of 0.018000 m"),
+        "{err}"
+    );
+    let log = std::fs::read_to_string(dir.path().join("log.dem")).unwrap();
+    // LIGGGHTS' own rows (step atoms ke c_1 vol), as Debian's LIGGGHTS 3.8 prints them.
+    for row in ["24000 338 0.0011685027 0.00054966322 0.0015", "40000 338 0.012596172 0.003889782 0.0015"] {
+        assert!(log.lines().any(|l| l.split_whitespace().collect::<Vec<_>>().join(" ") == row), "no thermo row '{row}' in the log");
+    }
+}
+
+/// A deck that eepa-dem stops, with the line it stops at and what it says.
 #[test]
 fn decks_not_supported_yet_stop_at_their_first_unsupported_line() {
     for (folder, deck, at, what) in [
-        ("packing", "in.packing", "in.packing:82: variable:", "variable style 'atom' is not supported"),
         // Without in.insert_stream's restart file first.
         ("insert_stream", "in.insert_stream_reset_timestep", "in.insert_stream_reset_timestep:13: read_restart:", "Cannot open restart file post/liggghts.restart"),
     ] {

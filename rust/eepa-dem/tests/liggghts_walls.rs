@@ -247,3 +247,89 @@ fn spheres_on_a_turntable_match_liggghts() {
     let last = d.iter().filter(|(k, _)| k.1 == 1).last().map(|(_, v)| v.clone()).unwrap();
     assert!(last[3].abs() + last[4].abs() > 0.005, "sphere 1 velocity {:?}", &last[3..6]);
 }
+
+/// A shaker: the STL plane under two spheres wiggles up and down (`move/mesh wiggle`), then
+/// rocks about a tilted axis (`riggle`), then follows a velocity that equal-style variables of
+/// `time` and `step` give it (`linear/variable`), each from an `unfix` and a new move/mesh. The
+/// wiggle and riggle phases run from the fix's own clock, which starts at its creation. The
+/// accelerations stay below g, so that the spheres ride the plate rather than fly off it.
+fn shaker_deck(file: &str) -> String {
+    format!(
+        "{head}{HERTZ}fix plate all mesh/surface/stress file plane.stl type 2 move 0 0 -0.002 reference_point 0.001 0 -0.002\n\
+         fix wall all wall/gran model hertz tangential history rolling_friction cdt mesh n_meshes 1 meshes plate\n\
+         create_atoms 1 single 0.0015 0.001 -0.0015 units box\n\
+         set atom 1 diameter 0.001 density 2500\n\
+         create_atoms 1 single -0.001 -0.002 -0.0014 units box\n\
+         set atom 2 diameter 0.0012 density 2500\n\
+         fix grav all gravity 9.81 vector 0 0 -1\nfix integr all nve/sphere\n\
+         thermo_style custom step atoms ke f_plate[1] f_plate[2] f_plate[3] f_plate[4] f_plate[5] f_plate[6] f_plate[7] f_plate[8] f_plate[9]\n\
+         thermo 100\nthermo_modify format float %.17g\nrun 1000\n{dump}\
+         fix shake all move/mesh mesh plate wiggle amplitude 1e-6 0 2e-6 period 0.004\nrun 2500\nunfix shake\n\
+         fix rock all move/mesh mesh plate riggle origin 0.0005 0.0002 -0.002 axis 0.2 1 0 period 0.003 amplitude 0.01\nrun 2500\nunfix rock\n\
+         variable vx equal 0.002*cos(2*PI*time/0.002)\nvariable vz equal 2e-7*(step-6000)\nvariable zero equal 0\n\
+         fix drive all move/mesh mesh plate linear/variable v_vx v_zero v_vz\nrun 2000\n",
+        head = deck_head(2, -0.01, 0.01),
+        dump = dump_lines(file),
+    )
+}
+
+#[test]
+fn spheres_on_a_wiggling_rocking_and_driven_plate_match_liggghts() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("plane.stl"), plane_stl(0.004)).unwrap();
+    run_liggghts(dir.path(), &shaker_deck("dump.liggghts"));
+    run_dem(dir.path(), &shaker_deck("dump.dem"));
+    assert_same_history(dir.path(), "hertz spheres on a move/mesh wiggle, riggle and linear/variable plate");
+    assert_same_thermo(dir.path(), "moving mesh/surface/stress force, torque and reference point");
+    // The spheres press on the plate in every phase (its force, f_plate[3], in the thermo rows).
+    let log = std::fs::read_to_string(dir.path().join("log.dem")).unwrap();
+    let rows: Vec<Vec<f64>> = log.lines().filter_map(|l| l.split_whitespace().map(|w| w.parse::<f64>().ok()).collect::<Option<Vec<_>>>()).filter(|r| r.len() == 12).collect();
+    for (from, to) in [(1100.0, 3500.0), (3600.0, 6000.0), (6100.0, 8000.0)] {
+        let pressed = rows.iter().filter(|r| r[0] >= from && r[0] <= to && r[5] != 0.0).count();
+        assert!(pressed > 5, "steps {from}-{to}: {pressed} thermo rows with a force on the plate");
+    }
+    // The plate carried the spheres: friction drags sphere 1 along its x oscillation (2 mm/s).
+    let d = read_dump(&dir.path().join("dump.dem"));
+    let vx = d.iter().filter(|(k, _)| k.1 == 1 && k.0 > 6000).map(|(_, v)| v[3].abs()).fold(0.0, f64::max);
+    assert!(vx > 5e-4, "sphere 1 reached only {vx} m/s along x");
+}
+
+/// A servo wall (`mesh/surface/stress/servo`): the STL plane comes down on four spheres on a
+/// floor and presses them with a target force, its velocity from LIGGGHTS' PID controller
+/// (kp, ki, kd all in play, saturated at vel_max while it falls freely); a second run sets up
+/// anew (the set-up positions the nodes move from) and follows a target of an equal-style
+/// variable of time. Positions, velocities and forces of the spheres are compared bit for
+/// bit, and the wall's force, torque, reference point and centre (f_servo[1..12]).
+fn servo_deck(file: &str) -> String {
+    let mut atoms = String::new();
+    for (k, (x, y)) in [(-0.0006, -0.0006), (0.0006, -0.0006), (-0.0006, 0.0006), (0.00062, 0.00058)].iter().enumerate() {
+        atoms += &format!("create_atoms 1 single {x} {y} 0.0005 units box\nset atom {} diameter 0.001 density 2500\n", k + 1);
+    }
+    let columns: String = (1..=12).map(|k| format!(" f_servo[{k}]")).collect();
+    format!(
+        "{head}{HERTZ}fix floor all wall/gran model hertz tangential history rolling_friction cdt primitive type 2 zplane 0\n\
+         fix servo all mesh/surface/stress/servo file plane.stl type 2 move 0 0 0.0013 com 0.0001 0 0.0013 ctrlPV force axis 0 0 1 target_val -0.02 vel_max 0.4 kp 1 ki 1000 kd 1e-6\n\
+         fix wall all wall/gran model hertz tangential history rolling_friction cdt mesh n_meshes 1 meshes servo\n\
+         {atoms}fix grav all gravity 9.81 vector 0 0 -1\nfix integr all nve/sphere\n{dump}\
+         thermo_style custom step atoms ke{columns}\nthermo 100\nthermo_modify format float %.17g\nrun 2500\n\
+         variable load equal -0.02-20*time\nunfix wall\nunfix servo\n\
+         fix servo all mesh/surface/stress/servo file plane.stl type 2 move 0 0 0.0013 com 0.0001 0 0.0013 ctrlPV force axis 0 0 1 target_val v_load vel_max 0.4 kp 1 ki 1000 kd 1e-6\n\
+         fix wall all wall/gran model hertz tangential history rolling_friction cdt mesh n_meshes 1 meshes servo\nrun 1500\n",
+        head = deck_head(2, -0.01, 0.01),
+        dump = dump_lines(file),
+    )
+}
+
+#[test]
+fn a_servo_wall_pressing_spheres_matches_liggghts() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("plane.stl"), plane_stl(0.004)).unwrap();
+    run_liggghts(dir.path(), &servo_deck("dump.liggghts"));
+    run_dem(dir.path(), &servo_deck("dump.dem"));
+    assert_same_history(dir.path(), "hertz spheres under a mesh/surface/stress/servo wall");
+    assert_same_thermo(dir.path(), "servo wall force, torque, reference point and centre");
+    // The wall came down and pressed: its centre sank below 1.2 mm and it carried a force.
+    let rows = read_thermo(&dir.path().join("log.dem"));
+    let last = rows.last().unwrap();
+    assert!(last[12] < 0.0012 && last[5].abs() > 0.01, "centre z {} force z {}", last[12], last[5]);
+}

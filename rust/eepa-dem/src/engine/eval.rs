@@ -175,6 +175,47 @@ impl eepa_deck::EvalContext for Engine {
         })
     }
 
+    fn atom_count(&self) -> Result<usize, String> {
+        Ok(self.scene.particles.len())
+    }
+
+    fn atom_vector(&self, name: &str) -> Result<Vec<f64>, String> {
+        let p = &self.scene.particles;
+        let axis = |v: &[[f64; 3]], k: usize| v.iter().map(|a| a[k]).collect();
+        Ok(match name {
+            "id" => p.id.iter().map(|&i| i as f64).collect(),
+            "type" => p.kind.iter().map(|&t| t as f64).collect(),
+            "mass" => p.mass.clone(),
+            "r" => p.radius.clone(),
+            "density" => p.density.clone(),
+            "x" | "y" | "z" => axis(&p.x, (name.as_bytes()[0] - b'x') as usize),
+            "vx" | "vy" | "vz" => axis(&p.v, (name.as_bytes()[1] - b'x') as usize),
+            "fx" | "fy" | "fz" => axis(&p.f, (name.as_bytes()[1] - b'x') as usize),
+            "omegax" | "omegay" | "omegaz" => axis(&p.omega, (name.as_bytes()[5] - b'x') as usize),
+            "tqx" | "tqy" | "tqz" => axis(&p.torque, (name.as_bytes()[2] - b'x') as usize),
+            other => return Err(format!("atom vector '{other}' is not supported")),
+        })
+    }
+
+    /// As LIGGGHTS' Variable::evaluate: `c_ID` is the per-atom vector of a one-column
+    /// per-atom compute, `c_ID[k]` column k of a several-column one; other computes give
+    /// global values (no compute here has both).
+    fn compute_atom(&self, id: &str, indices: &[usize]) -> Result<Option<Vec<f64>>, String> {
+        let c = self.computes.iter().find(|c| c.id() == id).ok_or_else(|| format!("compute '{id}' does not exist"))?;
+        let view = ComputeView { scene: &self.scene, computes: &self.computes };
+        match (indices, c.peratom_columns()) {
+            ([], Some(0)) => c.peratom(&view, None).map(Some),
+            ([k], Some(n)) if n > 0 => {
+                if *k > n {
+                    return Err(format!("compute '{id}' has {n} per-atom columns, not {k}"));
+                }
+                c.peratom(&view, Some(*k)).map(Some)
+            }
+            ([_, _], _) => Err(format!("compute '{id}': array references are not supported")),
+            _ => Ok(None),
+        }
+    }
+
     fn has_global_property(&self, name: &str) -> Result<bool, String> {
         Ok(self.scene.properties.contains(name))
     }

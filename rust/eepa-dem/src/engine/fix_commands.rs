@@ -46,8 +46,8 @@ impl Engine {
                 Box::new(RollingPass { id: id.into() })
             }
             "wall/gran" => Box::new(self.wall_gran(id, groupbit, rest)?),
-            "mesh/surface" | "mesh/surface/stress" => self.mesh_surface(id, style, rest)?,
-            "move/mesh" => Box::new(self.move_mesh(id, rest)?),
+            "mesh/surface" | "mesh/surface/stress" | "mesh/surface/stress/servo" => self.mesh_surface(id, style, rest, vars)?,
+            "move/mesh" => Box::new(self.move_mesh(id, rest, vars)?),
             "particletemplate/sphere" => Box::new(ParticleTemplate::parse(id, rest, self.scene.domain()?.ntypes)?),
             "particledistribution/discrete" => {
                 let fixes = &self.fixes;
@@ -68,6 +68,7 @@ impl Engine {
                 Box::new(Insert::parse(id, style, groupbit, rest, self.step, self.settings.dt, dist, region, mesh)?)
             }
             "print" => Box::new(FixPrint::parse(id, rest)?),
+            "adapt" => Box::new(crate::step::fixes::adapt::FixAdapt::parse(id, groupbit, rest)?),
             "check/timestep/gran" => Box::new(crate::step::fixes::check_timestep::CheckTimestep::parse(id, groupbit, rest)?),
             "ave/time" => {
                 let check = |v: &str| -> Result<(), String> {
@@ -153,7 +154,7 @@ impl Engine {
         Ok(WallGran { id: id.into(), spec, wall_type, target, laws: Vec::new(), groupbit })
     }
 
-    pub(super) fn mesh_surface(&mut self, id: &str, style: &str, args: &[String]) -> Result<Box<dyn Fix>, String> {
+    pub(super) fn mesh_surface(&mut self, id: &str, style: &str, args: &[String], vars: Option<VariableReader>) -> Result<Box<dyn Fix>, String> {
         if args.len() < 2 || args[0] != "file" {
             return Err(format!("fix {style} needs 'file FILE.stl'"));
         }
@@ -167,7 +168,8 @@ impl Engine {
         let mut reference_point = None;
         let mut surface_vel = None;
         let mut wear = false;
-        let stress = style == "mesh/surface/stress";
+        let stress = style != "mesh/surface";
+        let mut servo = None;
         while i < args.len() {
             match args[i].as_str() {
                 "type" => {
@@ -240,8 +242,15 @@ impl Engine {
                     }
                     i += 2;
                 }
+                k if style == "mesh/surface/stress/servo" && servo.is_none() && crate::step::fixes::servo::KEYWORDS.contains(&k) => {
+                    let equal = |n: &str| vars.and_then(|d| d.variable_is_equal(n));
+                    servo = Some(crate::step::fixes::servo::Servo::parse(args, &mut i, &equal)?);
+                }
                 other => return Err(format!("fix {style} keyword '{other}' is not supported")),
             }
+        }
+        if style == "mesh/surface/stress/servo" && servo.is_none() {
+            return Err("please define 'ctrlPV' for the mesh (mesh/surface/stress/servo needs com, ctrlPV, axis, target_val and vel_max)".into());
         }
         let wall_type = wall_type.ok_or_else(|| format!("fix {style} needs 'type N'"))?;
         if let Ok(d) = self.scene.domain() {
@@ -272,6 +281,10 @@ impl Engine {
         if let Some(p) = reference_point {
             mesh.reference_point = p;
         }
+        if let Some(s) = &servo {
+            // The servo's com is the stress module's reference point (set_p_ref).
+            mesh.reference_point = s.xcm;
+        }
         let ntri = mesh.tris.len();
         if let Some(k) = self.scene.mesh_index(id) {
             self.scene.meshes[k] = mesh;
@@ -279,12 +292,12 @@ impl Engine {
             self.scene.meshes.push(mesh);
         }
         self.out.line(&format!("Import and parallelization of mesh {id} containing {ntri} triangle(s) successful"));
-        Ok(Box::new(MeshSurface { id: id.into(), stress, rebuild_pending: false }))
+        Ok(Box::new(MeshSurface { id: id.into(), stress, rebuild_pending: false, servo, servo_target: None }))
     }
 
-    pub(super) fn move_mesh(&mut self, id: &str, args: &[String]) -> Result<MoveMesh, String> {
+    pub(super) fn move_mesh(&mut self, id: &str, args: &[String], vars: Option<VariableReader>) -> Result<MoveMesh, String> {
         if args.len() < 2 || args[0] != "mesh" {
-            return Err("expected 'move/mesh mesh MESH_ID linear VX VY VZ'".into());
+            return Err("expected 'move/mesh mesh MESH_ID STYLE ARGS' (linear, linear/variable, wiggle, rotate, riggle)".into());
         }
         let mesh_id = args[1].clone();
         if self.scene.mesh_index(&mesh_id).is_none() {
@@ -296,52 +309,91 @@ impl Engine {
         if self.fixes.iter().any(|f| f.as_any().downcast_ref::<MoveMesh>().is_some_and(|m| m.mesh_id == mesh_id && m.id != id)) {
             return Err(format!("mesh '{mesh_id}' is moved by another move/mesh fix already (only one is supported)"));
         }
-        match args.get(2).map(|s| s.as_str()) {
-            Some("linear") => {
-                if args.len() != 6 {
-                    return Err("'linear' takes exactly 3 velocity components".into());
-                }
-                Ok(MoveMesh { id: id.into(), mesh_id, motion: Motion::Linear(vec3(args, 3, "linear velocity")?) })
-            }
-            Some("rotate") => {
-                if args.len() < 13 {
-                    return Err("Not enough arguments for movement type rotate: 'rotate origin X Y Z axis X Y Z period T'".into());
-                }
-                if args[3] != "origin" {
-                    return Err("Expected keyword 'origin'".into());
-                }
-                if args[7] != "axis" {
-                    return Err("Expected keyword 'axis'".into());
-                }
-                if args[11] != "period" {
-                    return Err("Expected keyword 'period'".into());
-                }
-                if args.len() > 13 {
-                    self.out.warning("Movement type rotate requires only 11 arguments, excess arguments will be ignored");
-                }
-                let origin = vec3(args, 4, "rotate origin")?;
-                let a = vec3(args, 8, "rotate axis")?;
-                let norm = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
-                if !(norm > 0.0) {
-                    return Err("the rotation axis must not be zero".into());
-                }
-                // vectorNormalize3D: a multiplication by 1/|a|.
-                let inv = 1.0 / norm;
-                let axis = [a[0] * inv, a[1] * inv, a[2] * inv];
-                let period = number(&args[12], "period")?;
-                if !(period != 0.0) {
-                    return Err("the rotation period must not be zero".into());
-                }
-                Ok(MoveMesh { id: id.into(), mesh_id, motion: Motion::Rotate { origin, axis, omega: 2.0 * std::f64::consts::PI / period } })
-            }
-            Some(other) => Err(format!("move/mesh style '{other}' is not supported (linear, rotate)")),
-            None => Err("move/mesh needs a movement style (linear, rotate)".into()),
+        use std::f64::consts::PI;
+        let style = args.get(2).map(|s| s.as_str()).unwrap_or("");
+        // LIGGGHTS' movers: a fixed word list (keywords at fixed places); extra words are
+        // ignored with a warning.
+        let layout: &[&str] = match style {
+            "linear" | "linear/variable" => &["", "", ""],
+            "wiggle" => &["amplitude", "", "", "", "period", ""],
+            "rotate" => &["origin", "", "", "", "axis", "", "", "", "period", ""],
+            "riggle" => &["origin", "", "", "", "axis", "", "", "", "period", "", "amplitude", ""],
+            "" => return Err("move/mesh needs a movement style (linear, linear/variable, wiggle, rotate, riggle)".into()),
+            other => return Err(format!("move/mesh style '{other}' is not supported (linear, linear/variable, wiggle, rotate, riggle)")),
+        };
+        let words = &args[3..];
+        if words.len() < layout.len() {
+            return Err(format!("Not enough arguments for movement type {style}: expected {} after '{style}'", layout.len()));
         }
+        for (k, keyword) in layout.iter().enumerate().filter(|(_, w)| !w.is_empty()) {
+            if words[k] != *keyword {
+                return Err(format!("Expected keyword '{keyword}' in movement type {style}, got '{}'", words[k]));
+            }
+        }
+        if words.len() > layout.len() {
+            self.out.warning(&format!("Movement type {style} requires only {} arguments, excess arguments will be ignored", layout.len() + 1));
+        }
+        let axis = |at: usize| -> Result<eepa_law::Vec3, String> {
+            let a = vec3(args, at, &format!("{style} axis"))?;
+            let norm = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+            if !(norm > 0.0) {
+                return Err("the rotation axis must not be zero".into());
+            }
+            // vectorNormalize3D: a multiplication by 1/|a|.
+            let inv = 1.0 / norm;
+            Ok([a[0] * inv, a[1] * inv, a[2] * inv])
+        };
+        let omega = |at: usize| -> Result<f64, String> {
+            let period = number(&args[at], &format!("{style} period"))?;
+            if !(period != 0.0) {
+                return Err(format!("the {style} period must not be zero"));
+            }
+            Ok(2.0 * PI / period)
+        };
+        let motion = match style {
+            "linear" => Motion::Linear(vec3(args, 3, "linear velocity")?),
+            "linear/variable" => {
+                let mut names: [String; 3] = Default::default();
+                for (k, name) in names.iter_mut().enumerate() {
+                    let word = &args[3 + k];
+                    let n = word.strip_prefix("v_").filter(|n| !n.is_empty()).ok_or_else(|| format!("linear/variable needs three variables 'v_NAME', got '{word}'"))?;
+                    match vars.map(|d| d.variable_is_equal(n)) {
+                        Some(None) => return Err(format!("Variable name {} for fix move/mesh linear/variable does not exist", k + 1)),
+                        Some(Some(false)) => return Err(format!("variable '{n}' for fix move/mesh linear/variable is not equal-style")),
+                        _ => {}
+                    }
+                    *name = n.to_string();
+                }
+                Motion::LinearVariable(names)
+            }
+            "wiggle" => Motion::Wiggle { amplitude: vec3(args, 4, "wiggle amplitude")?, omega: omega(8)? },
+            "rotate" => Motion::Rotate { origin: vec3(args, 4, "rotate origin")?, axis: axis(8)?, omega: omega(12)? },
+            _ => Motion::Riggle {
+                origin: vec3(args, 4, "riggle origin")?,
+                axis: axis(8)?,
+                omega: omega(12)?,
+                amplitude: PI * number(&args[14], "riggle amplitude")? / 180.,
+            },
+        };
+        Ok(MoveMesh::new(id, mesh_id, motion))
     }
 
     pub(super) fn unfix(&mut self, args: &[String]) -> Result<(), String> {
         let id = arg(args, 0, "unfix ID")?;
         let k = self.fixes.iter().position(|f| f.id() == id).ok_or_else(|| format!("fix '{id}' does not exist"))?;
+        if self.fixes[k].as_any().is::<MeshSurface>() {
+            let wall = self.fixes.iter().filter_map(|f| f.as_any().downcast_ref::<WallGran>()).find(|w| match &w.target {
+                WallTarget::Mesh { mesh_ids, .. } => mesh_ids.iter().any(|m| m == id),
+                _ => false,
+            });
+            if let Some(w) = wall {
+                return Err(format!(
+                    "Fix {} (id {id}): can not unfix while fix wall/gran command is active on mesh; need to unfix fix wall/gran ({}) first, then mesh",
+                    self.fixes[k].style(),
+                    w.id
+                ));
+            }
+        }
         let mut fix = self.fixes.remove(k);
         fix.remove(&mut self.scene);
         self.releases_group(&format!("fix {id}"));

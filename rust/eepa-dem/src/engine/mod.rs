@@ -34,6 +34,9 @@ pub trait DeckAccess {
     fn substitute(&self, engine: &Engine, text: &str) -> Result<String, String>;
     /// Whether variable `name` exists, and if so whether it is equal-style.
     fn variable_is_equal(&self, name: &str) -> Option<bool>;
+    /// The per-particle values of atom-style variable `name`; `Ok(None)` if it is not
+    /// atom-style.
+    fn atom(&self, engine: &Engine, name: &str) -> Result<Option<Vec<f64>>, String>;
 }
 
 pub type VariableReader<'a> = &'a dyn DeckAccess;
@@ -50,6 +53,12 @@ impl DeckAccess for DeckVariables<'_> {
     }
     fn variable_is_equal(&self, name: &str) -> Option<bool> {
         self.0.style(name).map(|s| s == eepa_deck::VariableStyle::Equal)
+    }
+    fn atom(&self, engine: &Engine, name: &str) -> Result<Option<Vec<f64>>, String> {
+        if self.0.style(name) != Some(eepa_deck::VariableStyle::Atom) {
+            return Ok(None);
+        }
+        self.0.atom(name, engine).map(Some).map_err(|e| e.to_string())
     }
 }
 

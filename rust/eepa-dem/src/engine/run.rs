@@ -70,8 +70,53 @@ fn answer(engine: &Engine, requests: &[DeckRequest], vars: Option<VariableReader
                 };
                 Ok(DeckAnswer::Number(value))
             }
+            DeckRequest::PerAtom(name) => {
+                let deck = vars.ok_or_else(no_deck)?;
+                match (deck.atom(engine, name)?, deck.variable_is_equal(name)) {
+                    (Some(values), _) => Ok(DeckAnswer::PerAtom(values)),
+                    (None, Some(true)) => Ok(DeckAnswer::Number(deck.equal(engine, name)?)),
+                    (None, Some(false)) => Err(format!("variable '{name}' is neither equal- nor atom-style")),
+                    (None, None) => Err(format!("variable '{name}' does not exist")),
+                }
+            }
         })
         .collect()
+}
+
+/// Fix by fix in deck order: answer what the fix asks of the deck (`requests`), then run its
+/// hook (`initial_integrate`, `final_integrate`), as LIGGGHTS' fixes evaluate their variables
+/// inside those hooks.
+fn each_fix_answered(
+    engine: &mut Engine,
+    vars: Option<VariableReader>,
+    requests: impl Fn(&dyn crate::step::fix::Fix, u64) -> Vec<DeckRequest>,
+    hook: fn(&mut step::World, usize),
+) -> Result<(), String> {
+    let step = engine.step;
+    for k in 0..engine.fixes.len() {
+        let asked = requests(engine.fixes[k].as_ref(), step);
+        if !asked.is_empty() {
+            let answers = answer(engine, &asked, vars).map_err(|e| format!("fix {}: {e}", engine.fixes[k].id()))?;
+            engine.world().fix_hook(k, true, |f, ctx| f.deck_answers(step, answers, ctx))?;
+        }
+        hook(&mut engine.world(), k);
+    }
+    Ok(())
+}
+
+/// What fixes ask of the deck before their `pre_force` (fix adapt's variable), answered
+/// after the step's neighbour rebuild, in deck order.
+fn pre_force_answers(engine: &mut Engine, vars: Option<VariableReader>, setup: bool) -> Result<(), String> {
+    let step = engine.step;
+    for k in 0..engine.fixes.len() {
+        let requests = engine.fixes[k].pre_force_requests(step, setup);
+        if requests.is_empty() {
+            continue;
+        }
+        let answers = answer(engine, &requests, vars).map_err(|e| format!("fix {}: {e}", engine.fixes[k].id()))?;
+        engine.world().fix_hook(k, !setup, |f, ctx| f.deck_answers(step, answers, ctx))?;
+    }
+    Ok(())
 }
 
 /// LIGGGHTS' `modify->end_of_step` (or, with `setup`, the part of `modify->setup` that
@@ -98,7 +143,9 @@ fn setup(engine: &mut Engine, vars: Option<VariableReader>) -> Result<(), String
     engine.scene.domain()?;
     // Restart states not claimed by a re-created fix by now are dropped (restart_deallocate).
     engine.restart_states.clear();
-    step::setup(&mut engine.world())?;
+    step::setup_lists(&mut engine.world())?;
+    pre_force_answers(engine, vars, true)?;
+    step::setup_forces(&mut engine.world())?;
     engine.has_run = true;
     engine.fixes_changed = false;
     end_of_step(engine, vars, true)
@@ -107,7 +154,12 @@ fn setup(engine: &mut Engine, vars: Option<VariableReader>) -> Result<(), String
 /// One time step: the step proper, the fixes' end of step with the deck's answers, the checks.
 fn one_step(engine: &mut Engine, vars: Option<VariableReader>) -> Result<(), String> {
     engine.step += 1;
-    step::advance(&mut engine.world())?;
+    each_fix_answered(engine, vars, |f, step| f.initial_integrate_requests(step), step::initial_integrate)?;
+    step::advance_lists(&mut engine.world())?;
+    pre_force_answers(engine, vars, false)?;
+    step::advance_forces(&mut engine.world())?;
+    each_fix_answered(engine, vars, |f, step| f.final_integrate_requests(step), step::final_integrate)?;
+    step::end_step(&mut engine.world());
     end_of_step(engine, vars, false)?;
     step::check(&mut engine.world())
 }
@@ -194,6 +246,10 @@ fn run_loop(engine: &mut Engine, opts: RunOptions, vars: Option<VariableReader>)
     })();
     engine.out.flush();
     result?;
+    // Verlet::cleanup → Update::update_time: the next run's time counts from this run's end,
+    // atime + (step − atimestep) dt, which is not step · dt in the last bits.
+    engine.time_origin = engine.time();
+    engine.time_origin_step = engine.step;
     // Finish::end: the loop summary always, the statistics only with `post yes`.
     let elapsed = started.elapsed().as_secs_f64();
     engine.out.line(&format!(

@@ -304,6 +304,19 @@ impl Mesh {
         }
     }
 
+    /// MultiNodeMesh::move(total): every node at its position in `orig` plus `total`, the
+    /// centres again from the nodes (the servo wall's move).
+    pub fn place(&mut self, orig: &[[Vec3; 3]], total: Vec3) {
+        for (t, o) in self.tris.iter_mut().zip(orig) {
+            let mut center = [0.0; 3];
+            for (n, o) in t.node.iter_mut().zip(o) {
+                *n = [o[0] + total[0], o[1] + total[1], o[2] + total[2]];
+                center = [n[0] + center[0], n[1] + center[1], n[2] + center[2]];
+            }
+            t.center = div(center, 3.0);
+        }
+    }
+
     /// Load-time translation (LIGGGHTS recomputes the centres from the nodes).
     pub fn translate_at_load(&mut self, d: Vec3) {
         for t in &mut self.tris {

@@ -35,6 +35,9 @@ pub struct Particles {
     /// by the force loops when an implicit rolling model is on (else empty), read by the spin
     /// updates of nve/sphere. Transient: every force evaluation rebuilds it.
     pub rolling_bound: Vec<f64>,
+    /// Counts changes of radii and masses made in place during a run (fix adapt), so that
+    /// caches of per-particle factors (nve/sphere's dt/m) know when to recompute.
+    pub resized: u64,
 }
 
 impl Particles {

@@ -241,6 +241,7 @@ pub fn read(path: &str) -> Result<Restored, String> {
         density: r.f64s()?,
         mass: r.f64s()?,
         rolling_bound: Vec::new(),
+        resized: 0,
     };
     let n = p.id.len();
     if [p.kind.len(), p.mask.len(), p.x.len(), p.v.len(), p.omega.len(), p.f.len(), p.torque.len(), p.radius.len(), p.density.len(), p.mass.len()]

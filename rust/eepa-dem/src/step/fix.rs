@@ -39,6 +39,8 @@ pub enum DeckRequest {
     Substitute(String),
     /// The value of `v_NAME`, `c_ID`, `c_ID[i]`, `f_ID` or `f_ID[i]`.
     Value(String),
+    /// Variable `NAME`: per atom if it is atom-style, one number if it is equal-style.
+    PerAtom(String),
 }
 
 /// The engine's answer to a [`DeckRequest`], in the same order.
@@ -46,6 +48,8 @@ pub enum DeckRequest {
 pub enum DeckAnswer {
     Text(String),
     Number(f64),
+    /// One value per particle, by particle index.
+    PerAtom(Vec<f64>),
 }
 
 /// A fix's part in the implicit rolling friction ([`Fix::rolling_implicit`]).
@@ -89,7 +93,30 @@ pub trait Fix: Any {
     fn deck_requests(&self, _step: u64, _setup: bool) -> Vec<DeckRequest> {
         Vec::new()
     }
-    /// The answers to [`Fix::deck_requests`], in order.
+    /// What this fix needs evaluated before its `initial_integrate` of step `step` (move/mesh
+    /// linear/variable's velocity); the engine answers just before, through
+    /// [`Fix::deck_answers`].
+    fn initial_integrate_requests(&self, _step: u64) -> Vec<DeckRequest> {
+        Vec::new()
+    }
+    /// What this fix needs evaluated before its `final_integrate` of step `step` (the servo
+    /// wall's target variable), answered as [`Fix::initial_integrate_requests`] are.
+    fn final_integrate_requests(&self, _step: u64) -> Vec<DeckRequest> {
+        Vec::new()
+    }
+    /// What this fix needs evaluated before its `pre_force` of step `step` (or of the run's
+    /// set-up force evaluation, `setup`): LIGGGHTS' fix adapt evaluates its variable there.
+    /// The engine answers after the neighbour rebuild, through [`Fix::deck_answers`].
+    fn pre_force_requests(&self, _step: u64, _setup: bool) -> Vec<DeckRequest> {
+        Vec::new()
+    }
+    /// Whether this fix changes particle radii during a run (LIGGGHTS' `rad_mass_vary_flag`):
+    /// the rebuild trigger then watches radii too, and pair constants follow them.
+    fn varies_radii(&self) -> bool {
+        false
+    }
+    /// The answers to [`Fix::deck_requests`], [`Fix::initial_integrate_requests`],
+    /// [`Fix::pre_force_requests`] or [`Fix::final_integrate_requests`], in order.
     fn deck_answers(&mut self, _step: u64, _answers: Vec<DeckAnswer>, _ctx: &mut FixContext) -> Result<(), String> {
         Ok(())
     }

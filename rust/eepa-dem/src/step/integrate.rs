@@ -49,6 +49,8 @@ pub struct Cache {
     dtfm: Vec<f64>,
     dtirotate: Vec<f64>,
     valid: bool,
+    /// `Particles::resized` when the factors were computed.
+    resized: u64,
 }
 
 impl Cache {
@@ -58,9 +60,10 @@ impl Cache {
     }
 
     fn ensure(&mut self, p: &Particles, dt: f64) {
-        if self.valid && self.dt == dt && self.dtfm.len() == p.len() {
+        if self.valid && self.dt == dt && self.dtfm.len() == p.len() && self.resized == p.resized {
             return;
         }
+        self.resized = p.resized;
         let k = Factors::new(dt);
         self.dt = dt;
         self.dtfm = p.mass.iter().map(|&m| k.dtf / m).collect();

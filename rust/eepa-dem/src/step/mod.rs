@@ -1,9 +1,11 @@
 //! One time step, in LIGGGHTS' order (verlet.cpp), over the parts of the engine it needs
 //! ([`World`]: the scene, the fixes, the step's own state, the settings, the screen and log):
 //!
-//! set-up ([`setup`]): resolve the contact laws, check the time step, build the neighbour
-//! lists, compute the forces without advancing any shear history;
-//! each step ([`advance`], then [`check`]): `initial_integrate` → neighbour rebuild if any
+//! set-up ([`setup_lists`], [`setup_forces`]): resolve the contact laws, check the time step,
+//! build the neighbour lists, compute the forces without advancing any shear history;
+//! each step ([`initial_integrate`] per fix, [`advance_lists`], [`advance_forces`],
+//! [`final_integrate`] per fix, [`end_step`], then [`check`]): `initial_integrate` →
+//! neighbour rebuild if any
 //! particle moved more than half the skin (or a fix asks) → clear forces → `pre_force` → pair
 //! forces → `post_force` (gravity, walls, in deck order) → `final_integrate`; the engine then
 //! runs `end_of_step` (fixes that ask the deck for values) and the checks (finiteness,
@@ -103,6 +105,13 @@ pub struct StepState {
     /// Some contact of the run uses an implicit rolling model: the force loops sum each
     /// sphere's rolling bound (set at set-up, [`implicit_rolling`]).
     pub implicit_rolling: bool,
+    /// The neighbour cutoff fixed at the run's set-up (Neighbor::cutneighmax), m: sort bins
+    /// and the neighbour stencil follow it even when a fix grows the spheres.
+    pub cut_neigh_max: f64,
+    /// Some fix changes radii during the run (LIGGGHTS' `radvary_flag`).
+    pub radii_vary: bool,
+    /// This run has warned that grown spheres have pairs the neighbour search misses.
+    pub warned_unsearched: bool,
 }
 
 /// The parts of the engine a step works on, lent for one call.
@@ -201,7 +210,7 @@ fn sort_particles(w: &mut World) {
     w.state.next_sort = (w.step / every) * every + every;
     let Some(domain) = w.scene.domain.as_ref() else { return };
     if domain.shrink_wrapped() || w.state.sort_bins.is_none() {
-        let binsize = if w.settings.sort_binsize > 0.0 { w.settings.sort_binsize } else { 0.5 * neighbour_cutoff(w) };
+        let binsize = if w.settings.sort_binsize > 0.0 { w.settings.sort_binsize } else { 0.5 * w.state.cut_neigh_max };
         w.state.sort_bins = Some(SortBins::new(domain, binsize));
     }
     let Some(bins) = w.state.sort_bins else { return };
@@ -290,7 +299,28 @@ fn rebuild(w: &mut World, when: Sort) -> Result<(), String> {
     let flip = w.state.law.as_ref().map(|l| l.flip_on_swap()).unwrap_or_default();
     let p = &w.scene.particles;
     let skin = w.settings.skin;
-    let pairs = neighbour::build_pairs(&p.x, &p.radius, skin);
+    let mut pairs = neighbour::build_pairs(&p.x, &p.radius, skin);
+    if 2.0 * p.max_radius() + skin > w.state.cut_neigh_max {
+        if let Some(d) = w.scene.domain.as_ref() {
+            let stencil = neighbour::Stencil::new(d.lo, d.hi, w.state.cut_neigh_max);
+            let mut touching = 0;
+            pairs.retain(|&[i, j]| {
+                let (i, j) = (i as usize, j as usize);
+                let reached = stencil.reaches(&p.x[i], &p.x[j]);
+                if !reached && eepa_law::vector::norm(eepa_law::vector::sub(p.x[i], p.x[j])) < p.radius[i] + p.radius[j] {
+                    touching += 1;
+                }
+                reached
+            });
+            if touching > 0 && !w.state.warned_unsearched {
+                w.state.warned_unsearched = true;
+                w.out.warning(&format!(
+                    "step {}: spheres have grown past this run's neighbour cutoff of {:.6} m (fixed at its set-up): {touching} touching pairs lie in bins the neighbour search does not reach and get no contact force, as in LIGGGHTS. A skin larger than the growth of the largest diameter, or several shorter runs (each sets the cutoff anew), avoids this",
+                    w.step, w.state.cut_neigh_max
+                ));
+            }
+        }
+    }
     let x = &p.x;
     let r = &p.radius;
     let touching = |i: usize, j: usize| {
@@ -301,7 +331,7 @@ fn rebuild(w: &mut World, when: Sort) -> Result<(), String> {
     let old_ids = std::mem::take(&mut w.state.ids_at_build);
     w.state.contacts.rebuild(pairs, &p.id, &old_ids, p.len(), &flip, touching);
     w.state.ids_at_build = p.id.clone();
-    w.state.trigger.store(&p.x, skin);
+    w.state.trigger.store(&p.x, w.state.radii_vary.then_some(&p.radius[..]), skin);
     w.state.ago = 0;
     w.state.builds += 1;
     w.state.force_rebuild = false;
@@ -340,6 +370,10 @@ fn compute_forces(w: &mut World, update: bool) {
         }
     }
     w.each_fix(update, |f, ctx| f.pre_force(ctx));
+    if w.state.radii_vary {
+        // The cached m* and R* follow the radii and masses a fix may just have changed.
+        w.state.contacts.constants.clear();
+    }
     let n = w.scene.particles.len();
     if let Some(ledger) = w.state.energy.as_deref_mut() {
         ledger.begin_forces(n);
@@ -372,8 +406,10 @@ fn compute_forces(w: &mut World, update: bool) {
 
 /// Set-up of a run (LIGGGHTS' `lmp->init()` + `Verlet::setup`, up to the sampling fixes,
 /// which the engine runs): resolve the contact laws, initialise the fixes, check the time
-/// step, build the lists, compute the forces without advancing shear histories.
-pub fn setup(w: &mut World) -> Result<(), String> {
+/// step, build the lists ([`setup_lists`]); then, once the engine has answered what fixes ask
+/// of the deck before their `pre_force`, compute the forces without advancing shear
+/// histories ([`setup_forces`]).
+pub fn setup_lists(w: &mut World) -> Result<(), String> {
     w.scene.domain()?;
     resolve_pair(w)?;
     w.each_fix_result(false, |f, ctx| f.init(ctx))?;
@@ -381,9 +417,24 @@ pub fn setup(w: &mut World) -> Result<(), String> {
     for warning in timestep::check(w.scene, w.state.law.as_ref(), w.fixes, w.settings.dt) {
         w.out.warning(&warning);
     }
+    // Pair::init_one and Neighbor::init: the cutoff of this run, before any fix's set-up.
+    w.state.cut_neigh_max = neighbour_cutoff(w);
+    w.state.radii_vary = w.fixes.iter().any(|f| f.varies_radii());
+    if let (true, Some(f)) = (w.state.energy.is_some(), w.fixes.iter().find(|f| f.varies_radii())) {
+        return Err(format!(
+            "fix {} ({}) changes sphere sizes, which the energy ledger (-energy) has no account for: run this deck without -energy",
+            f.id(),
+            f.style()
+        ));
+    }
+    w.state.warned_unsearched = false;
     // Atom::setup: the sort bins follow the box and the cutoff of this run.
     w.state.sort_bins = None;
-    rebuild(w, Sort::Setup)?;
+    rebuild(w, Sort::Setup)
+}
+
+/// The second half of a run's set-up (see [`setup_lists`]).
+pub fn setup_forces(w: &mut World) -> Result<(), String> {
     compute_forces(w, false);
     if let Some(ledger) = w.state.energy.as_deref_mut() {
         ledger.setup(&w.scene.particles, &gravity_of(w.fixes));
@@ -444,10 +495,17 @@ fn check_finite(w: &World) -> Result<(), String> {
     Ok(())
 }
 
-/// One time step up to `final_integrate` (step number `w.step`, already advanced by the
-/// engine); the engine then runs `end_of_step` and [`check`].
-pub fn advance(w: &mut World) -> Result<(), String> {
-    w.each_fix(true, |f, ctx| f.initial_integrate(ctx));
+/// `initial_integrate` of fix `k` at step `w.step` (already advanced by the engine), which
+/// runs them in deck order, answering before each what it asks of the deck
+/// ([`Fix::initial_integrate_requests`]); then [`advance_lists`].
+pub fn initial_integrate(w: &mut World, k: usize) {
+    w.fix_hook(k, true, |f, ctx| f.initial_integrate(ctx));
+}
+
+/// The step after `initial_integrate` up to `pre_force`: the neighbour rebuild when due. The
+/// engine then answers what fixes ask of the deck before their `pre_force`, and calls
+/// [`advance_forces`].
+pub fn advance_lists(w: &mut World) -> Result<(), String> {
     w.state.ago += 1;
     let ago = w.state.ago;
     let mut rebuild_now = w.state.force_rebuild;
@@ -458,7 +516,7 @@ pub fn advance(w: &mut World) -> Result<(), String> {
     }
     let s = w.settings;
     if !rebuild_now && ago >= s.neigh_delay && ago % s.neigh_every == 0 {
-        rebuild_now = !s.neigh_check || w.state.trigger.moved_too_far(&w.scene.particles.x);
+        rebuild_now = !s.neigh_check || w.state.trigger.moved_too_far(&w.scene.particles.x, &w.scene.particles.radius);
     }
     if rebuild_now {
         let kinetic = w.state.energy.as_ref().map(|_| {
@@ -470,13 +528,29 @@ pub fn advance(w: &mut World) -> Result<(), String> {
             ledger.rebuilt(&w.scene.particles, before);
         }
     }
+    Ok(())
+}
+
+/// The forces of a step: clearing them, `pre_force`, pair forces, `post_force`. The engine
+/// then runs [`final_integrate`] per fix (answering before each what it asks of the deck) and
+/// [`end_step`].
+pub fn advance_forces(w: &mut World) -> Result<(), String> {
     compute_forces(w, true);
-    w.each_fix(true, |f, ctx| f.final_integrate(ctx));
+    Ok(())
+}
+
+/// `final_integrate` of fix `k`.
+pub fn final_integrate(w: &mut World, k: usize) {
+    w.fix_hook(k, true, |f, ctx| f.final_integrate(ctx));
+}
+
+/// After every fix's `final_integrate`: the energy ledger's step; the engine then runs
+/// `end_of_step` and [`check`].
+pub fn end_step(w: &mut World) {
     // Only with the ledger on: the gravity list is built for it alone.
     if let Some(ledger) = w.state.energy.as_deref_mut() {
         ledger.end_of_step(&w.scene.particles, &gravity_of(w.fixes), w.settings.dt);
     }
-    Ok(())
 }
 
 /// The end-of-step checks: every force, torque, position and velocity finite, and no contact

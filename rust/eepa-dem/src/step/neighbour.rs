@@ -12,26 +12,51 @@ const CHUNK: usize = 256;
 /// Below this many particles the search runs on one thread (same result, less overhead).
 const PARALLEL_MIN: usize = 2048;
 
-/// Positions at the last build, to decide the next one.
+/// Positions (and, while a fix changes radii, radii) at the last build, to decide the next one.
 #[derive(Clone, Debug, Default)]
 pub struct RebuildTrigger {
     /// Positions when the list was built, m.
     pub x_hold: Vec<Vec3>,
+    /// Radii when the list was built, m; empty unless radii vary during the run.
+    pub r_hold: Vec<f64>,
     /// (skin / 2)², m².
     pub trigger_sq: f64,
 }
 
 impl RebuildTrigger {
-    pub fn store(&mut self, x: &[Vec3], skin: f64) {
+    /// Keep positions, and with `radii` the radii too (LIGGGHTS' `radvary_flag`: some fix,
+    /// such as fix adapt, changes radii during the run).
+    pub fn store(&mut self, x: &[Vec3], radii: Option<&[f64]>, skin: f64) {
         self.x_hold.clear();
         self.x_hold.extend_from_slice(x);
+        self.r_hold.clear();
+        if let Some(r) = radii {
+            self.r_hold.extend_from_slice(r);
+        }
         self.trigger_sq = 0.25 * skin * skin;
     }
 
-    /// Whether any particle moved more than half the skin (LIGGGHTS' `check_distance`).
-    pub fn moved_too_far(&self, x: &[Vec3]) -> bool {
+    /// Whether any particle moved more than half the skin (LIGGGHTS' `check_distance`). With
+    /// radii kept, a sphere that grew by δr may move only half the skin less δr: the test is
+    /// δr² > Δ² or |δx|² > Δ² − 2 δr Δ + δr², Δ = skin / 2, in LIGGGHTS' operations.
+    pub fn moved_too_far(&self, x: &[Vec3], radius: &[f64]) -> bool {
         if x.len() != self.x_hold.len() {
             return true;
+        }
+        if !self.r_hold.is_empty() {
+            if radius.len() != self.r_hold.len() {
+                return true;
+            }
+            let deltasq = self.trigger_sq;
+            let delta = deltasq.sqrt();
+            return (0..x.len()).any(|i| {
+                let (a, b) = (x[i], self.x_hold[i]);
+                let d = [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+                let delr = radius[i] - self.r_hold[i];
+                let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+                let delrsq = delr * delr;
+                delrsq > deltasq || rsq > deltasq - 2. * delr * delta + delrsq
+            });
         }
         let far = |(a, b): (&Vec3, &Vec3)| {
             let d = [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
@@ -142,6 +167,74 @@ impl CellGrid {
     }
 }
 
+/// LIGGGHTS' neighbour bins and their stencil (Neighbor::setup_bins, coord2bin,
+/// bin_distance): the bin offsets a build searches. Both follow the cutoff fixed at the run's
+/// set-up (cutneighmax), so once a fix has grown spheres past it, a pair within Ri + Rj +
+/// skin may lie in bins the stencil does not reach. LIGGGHTS then does not list it (the
+/// spheres pass through each other until the next run's set-up), and neither does the
+/// mini-solver: such a deck gives LIGGGHTS' answer.
+#[derive(Clone, Copy, Debug)]
+pub struct Stencil {
+    lo: Vec3,
+    hi: Vec3,
+    nbin: [i64; 3],
+    size: [f64; 3],
+    inv: [f64; 3],
+    reach: [i64; 3],
+    cutsq: f64,
+}
+
+impl Stencil {
+    /// The bins of box [lo, hi] for neighbour cutoff `cutneighmax` (cutoff + skin).
+    pub fn new(lo: Vec3, hi: Vec3, cutneighmax: f64) -> Stencil {
+        let binsizeinv = 1.0 / (0.5 * cutneighmax);
+        let mut nbin = [1i64; 3];
+        let (mut size, mut inv, mut reach) = ([0.0; 3], [0.0; 3], [0i64; 3]);
+        for d in 0..3 {
+            let extent = hi[d] - lo[d];
+            nbin[d] = ((extent * binsizeinv) as i64).max(1);
+            size[d] = extent / nbin[d] as f64;
+            inv[d] = 1.0 / size[d];
+            reach[d] = (cutneighmax * inv[d]) as i64;
+            if (reach[d] as f64) * size[d] < cutneighmax {
+                reach[d] += 1;
+            }
+        }
+        Stencil { lo, hi, nbin, size, inv, reach, cutsq: cutneighmax * cutneighmax }
+    }
+
+    fn bin(&self, x: &Vec3) -> [i64; 3] {
+        [0, 1, 2].map(|d| {
+            if x[d] >= self.hi[d] {
+                ((x[d] - self.hi[d]) * self.inv[d]) as i64 + self.nbin[d]
+            } else if x[d] >= self.lo[d] {
+                (((x[d] - self.lo[d]) * self.inv[d]) as i64).min(self.nbin[d] - 1)
+            } else {
+                ((x[d] - self.lo[d]) * self.inv[d]) as i64 - 1
+            }
+        })
+    }
+
+    /// Whether a build from a sphere at `a` searches the bin of `b`.
+    pub fn reaches(&self, a: &Vec3, b: &Vec3) -> bool {
+        let (ba, bb) = (self.bin(a), self.bin(b));
+        let mut distsq = 0.0;
+        for d in 0..3 {
+            let k = bb[d] - ba[d];
+            if k.abs() > self.reach[d] {
+                return false;
+            }
+            let del = match k {
+                0 => 0.0,
+                k if k > 0 => (k - 1) as f64 * self.size[d],
+                k => (k + 1) as f64 * self.size[d],
+            };
+            distsq += del * del;
+        }
+        distsq < self.cutsq
+    }
+}
+
 /// All pairs i < j with |xi − xj|² ≤ (Ri + Rj + skin)², sorted by (i, j).
 pub fn build_pairs(x: &[Vec3], radius: &[f64], skin: f64) -> Vec<[u32; 2]> {
     let rmax = radius.iter().copied().fold(0.0, f64::max);
@@ -222,8 +315,43 @@ mod tests {
     #[test]
     fn trigger_is_half_the_skin() {
         let mut t = RebuildTrigger::default();
-        t.store(&[[0.0; 3]], 1e-3);
-        assert!(!t.moved_too_far(&[[0.5e-3, 0.0, 0.0]]));
-        assert!(t.moved_too_far(&[[0.5e-3 + 1e-9, 0.0, 0.0]]));
+        t.store(&[[0.0; 3]], None, 1e-3);
+        assert!(!t.moved_too_far(&[[0.5e-3, 0.0, 0.0]], &[1.0]));
+        assert!(t.moved_too_far(&[[0.5e-3 + 1e-9, 0.0, 0.0]], &[1.0]));
+    }
+
+    #[test]
+    fn a_growing_sphere_may_move_half_the_skin_less_its_growth() {
+        let mut t = RebuildTrigger::default();
+        t.store(&[[0.0; 3]], Some(&[1e-3]), 1e-3);
+        // Grown by 0.2 mm: 0.3 mm of travel is the limit.
+        assert!(!t.moved_too_far(&[[0.29e-3, 0.0, 0.0]], &[1.2e-3]));
+        assert!(t.moved_too_far(&[[0.31e-3, 0.0, 0.0]], &[1.2e-3]));
+        // Grown by more than half the skin: rebuild even at rest.
+        assert!(t.moved_too_far(&[[0.0; 3]], &[1.6e-3]));
+        // Shrinking allows more travel, as in LIGGGHTS (the test is on δr, not |δr|).
+        assert!(!t.moved_too_far(&[[0.55e-3, 0.0, 0.0]], &[0.9e-3]));
+    }
+
+    #[test]
+    fn the_stencil_reaches_every_bin_within_the_cutoff_and_no_further() {
+        // Box 0.1 m, cutoff 0.018 m: 11 bins of 0.00909 m; offsets up to 2 bins are searched.
+        let s = Stencil::new([-0.05; 3], [0.05; 3], 0.018);
+        let at = |x: f64| [x, 0.0, 0.0];
+        let bin = 0.1 / 11.0;
+        // Two and three bins apart along x.
+        assert!(s.reaches(&at(-0.05 + 0.1 * bin), &at(-0.05 + 2.9 * bin)));
+        assert!(!s.reaches(&at(-0.05 + 0.9 * bin), &at(-0.05 + 3.1 * bin)));
+        // Diagonal offsets (2, 2, 0) and (2, 2, 2) are at least 1.41 and 1.73 bins apart,
+        // within the cutoff of 1.98 bins.
+        let d = |k: f64| [-0.05 + (k + 0.5) * bin; 3];
+        assert!(s.reaches(&d(0.0), &[-0.05 + 2.5 * bin, -0.05 + 2.5 * bin, -0.05 + 0.5 * bin]));
+        assert!(s.reaches(&d(0.0), &d(2.0)));
+        // Pairs within the cutoff are always reached, wherever they sit in their bins.
+        for k in 0..200 {
+            let a = [-0.05 + 0.0005 * k as f64, 0.01, -0.02];
+            let b = [a[0] + 0.0179, a[1], a[2]];
+            assert!(s.reaches(&a, &b) && s.reaches(&b, &a));
+        }
     }
 }

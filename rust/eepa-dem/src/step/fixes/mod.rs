@@ -1,12 +1,14 @@
 //! The fixes eepa-dem knows, one file per family; the small core ones (property/global,
 //! nve/sphere, gravity) are here.
 
+pub mod adapt;
 pub mod ave_time;
 pub mod check_timestep;
 pub mod insert;
 pub mod insert_stream;
 pub mod mesh;
 pub mod print;
+pub mod servo;
 pub mod wall_gran;
 
 use std::any::Any;
