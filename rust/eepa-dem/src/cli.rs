@@ -1,7 +1,8 @@
 //! The mini-solver's command line: `eepa-dem -in DECK [-var NAME VALUE ...] [-log FILE|none]
-//! [-screen FILE|none] [-echo STYLE] [-energy FILE] [-threads N]` runs a LIGGGHTS deck
-//! (`-energy`: the energy ledger, `step::energy`; `-threads`: the number of threads, by
-//! default rayon's: `RAYON_NUM_THREADS`, else one per core). Exit status 0 on success, 1 on a deck error (one line on
+//! [-screen FILE|none] [-echo STYLE] [-energy FILE] [-threads N] [-unstable error|warn]` runs
+//! a LIGGGHTS deck (`-energy`: the energy ledger, `step::energy`; `-threads`: the number of
+//! threads, by default rayon's: `RAYON_NUM_THREADS`, else one per core; `-unstable warn`: the
+//! stability detector warns once per run and the run carries on, as LIGGGHTS would). Exit status 0 on success, 1 on a deck error (one line on
 //! stderr naming file, line, command and reason), 2 on a bad command line, 128 + N when signal
 //! N (SIGINT, SIGTERM) stopped it at the end of a step.
 //!
@@ -24,6 +25,8 @@ struct OwnOptions {
     energy: Option<String>,
     /// `-threads N`.
     threads: Option<usize>,
+    /// `-unstable warn`: an unstable run is a warning, not an error.
+    unstable_warn: bool,
 }
 
 /// Take eepa-dem's own options out of the arguments.
@@ -39,6 +42,13 @@ fn own_options(args: Vec<String>) -> Result<(Vec<String>, OwnOptions), String> {
                 match n.parse::<usize>() {
                     Ok(n) if n >= 1 => own.threads = Some(n),
                     _ => return Err(format!("ERROR: command line: '-threads {n}': the number of threads is a whole number, at least 1")),
+                }
+            }
+            "-unstable" => {
+                own.unstable_warn = match words.next().as_deref() {
+                    Some("error") => false,
+                    Some("warn") => true,
+                    other => return Err(format!("ERROR: command line: '-unstable' needs 'error' or 'warn', got {other:?}")),
                 }
             }
             _ => rest.push(word),
@@ -64,7 +74,7 @@ pub fn main(args: Vec<String>) -> ExitCode {
         pool = pool.num_threads(n);
     }
     match pool.build() {
-        Ok(pool) => pool.install(|| run_command_line(args, own.energy)),
+        Ok(pool) => pool.install(|| run_command_line(args, own.energy, own.unstable_warn)),
         Err(e) => {
             eprintln!("ERROR: command line: cannot start the threads: {e}");
             ExitCode::from(2)
@@ -72,7 +82,7 @@ pub fn main(args: Vec<String>) -> ExitCode {
     }
 }
 
-fn run_command_line(args: Vec<String>, energy: Option<String>) -> ExitCode {
+fn run_command_line(args: Vec<String>, energy: Option<String>, unstable_warn: bool) -> ExitCode {
     let cli = match CommandLine::parse(args) {
         Ok(cli) => cli,
         Err(e) => {
@@ -81,9 +91,10 @@ fn run_command_line(args: Vec<String>, energy: Option<String>) -> ExitCode {
         }
     };
     if cli.help {
-        println!("usage: eepa-dem -in DECK [-var NAME VALUE ...] [-log FILE|none] [-screen FILE|none] [-echo none|screen|log|both] [-energy FILE] [-threads N]");
+        println!("usage: eepa-dem -in DECK [-var NAME VALUE ...] [-log FILE|none] [-screen FILE|none] [-echo none|screen|log|both] [-energy FILE] [-threads N] [-unstable error|warn]");
         println!("  -energy FILE  energy bookkeeping: a CSV row every thermo step (kinetic, stored, dissipated, work in, residual)");
         println!("  -threads N    run on N threads (default: RAYON_NUM_THREADS if set, else one per core); results are the same bits for any N");
+        println!("  -unstable warn  a run the stability detector finds unstable (an overlap or a step's travel beyond its limits) carries on after one warning, as LIGGGHTS would; default: error");
         return ExitCode::SUCCESS;
     }
     let mut out = Output::default();
@@ -116,6 +127,7 @@ fn run_command_line(args: Vec<String>, energy: Option<String>) -> ExitCode {
     let threads = rayon::current_num_threads();
     out.line(&format!("eepa-dem {} (LIGGGHTS 3.8 decks), {threads} thread{}", env!("CARGO_PKG_VERSION"), if threads == 1 { "" } else { "s" }));
     let mut engine = Engine::new(out);
+    engine.state.unstable_warn = unstable_warn;
     if let Some(path) = energy {
         match crate::step::energy::Ledger::create(&path) {
             Ok(ledger) => engine.state.energy = Some(Box::new(ledger)),
@@ -164,8 +176,11 @@ mod tests {
     #[test]
     fn own_options_are_taken_out_and_checked() {
         let (rest, own) = own_options(words("-in deck -threads 3 -energy e.csv -var a 1")).unwrap();
+        assert!(!own.unstable_warn);
+        assert!(own_options(words("-unstable warn")).unwrap().1.unstable_warn);
+        assert!(own_options(words("-unstable maybe")).unwrap_err().contains("'error' or 'warn'"));
         assert_eq!(rest, words("-in deck -var a 1"));
-        assert_eq!(own, OwnOptions { energy: Some("e.csv".into()), threads: Some(3) });
+        assert_eq!(own, OwnOptions { energy: Some("e.csv".into()), threads: Some(3), unstable_warn: false });
         for bad in ["-threads 0", "-threads two", "-threads -1", "-threads 1.5"] {
             let e = own_options(words(bad)).unwrap_err();
             assert!(e.contains("'-threads") && e.contains("at least 1"), "{e}");

@@ -233,12 +233,12 @@ pair_style gran model hertz tangential history\npair_coeff * *\n";
         &format!("{head}create_atoms 1 single 0 0 0 units box\nset atom 1 diameter 0.001 density 2500\nfix ts all check/timestep/gran 10 0.001 0.5 error yes\nrun 20\n"),
         &["in.deck:21: run:", "fix ts (check/timestep/gran) at step 10: time-step is", "% of rayleigh time"],
     );
-    fails_with_plane(&format!("{head}fix belt all mesh/surface file plane.stl type 1 surface_vel v_a 0 0\n"), &["in.deck:18: fix:", "'surface_vel' with variables"]);
+    fails_with_plane(&format!("{head}fix belt all mesh/surface file plane.stl type 1 surface_vel v_a 0 0\n"), &["in.deck:18: fix:", "Variable name for fix mesh/surface surface_vel does not exist: 'a'"]);
     fails_with_plane(&format!("{head}fix belt all mesh/surface file plane.stl type 1 rotate axis 0 0 0 angle 30\n"), &["in.deck:18:", "illegal magnitude of rotation axis"]);
     fails_with_plane(&format!("{head}fix belt all mesh/surface file plane.stl type 1 rotate axis 1 0 0 30 2\n"), &["in.deck:18:", "expecting keyword 'angle'"]);
     fails_with_plane(
         &format!("{head}fix belt all mesh/surface file plane.stl type 1 surface_vel 1 0 0\nfix mv all move/mesh mesh belt linear 0 0 1\n"),
-        &["in.deck:19: fix:", "has a 'surface_vel': it cannot move as well"],
+        &["in.deck:19: fix:", "has a 'surface_vel' or 'surface_ang_vel': it cannot move as well"],
     );
     fails_with_plane(&format!("{head}fix belt all mesh/surface file plane.stl type 1\ndump s all mesh/stl 100 mesh.stl\n"), &["in.deck:19: dump:", "filename like 'dump*.stl'"]);
     fails_with_plane(&format!("{head}fix belt all mesh/surface file plane.stl type 1\ndump s all mesh/stl 100 m*.stl nope\n"), &["in.deck:19: dump:", "mesh 'nope'"]);
@@ -325,4 +325,93 @@ fn servo_walls_and_mesh_unfix_name_their_errors() {
         &format!("{head}fix plate all mesh/surface file plane.stl type 1\nfix wall all wall/gran model hooke/stiffness tangential history mesh n_meshes 1 meshes plate\nunfix plate\n"),
         &["in.deck:21: unfix:", "can not unfix while fix wall/gran command is active on mesh; need to unfix fix wall/gran (wall) first"],
     );
+}
+
+#[test]
+fn pair_gran_local_and_dump_local_name_their_errors() {
+    // HEAD and HOOKE are lines 1-18: the lines below start at 19.
+    let head = format!("{HEAD}{HOOKE}");
+    let pgl = "compute pgl all pair/gran/local force\n";
+    fails_with(&format!("{head}run 1\n{pgl}"), &["in.deck:20: compute:", "Need to define this compute before first run"]);
+    fails_with(&format!("{head}{pgl}compute p2 all pair/gran/local\n"), &["in.deck:20: compute:", "only one compute of type pair/local"]);
+    fails_with(&format!("{head}compute pgl all pair/gran/local forces\n"), &["in.deck:19:", "illegal/unrecognized keyword 'forces'"]);
+    fails_with(&format!("{head}compute pgl all pair/gran/local heatFlux\n"), &["in.deck:19:", "'heatFlux' is not supported"]);
+    fails_with(&format!("{head}compute w all wall/gran/local\n"), &["in.deck:19:", "'wall/gran/local' is not supported"]);
+    fails_with(&format!("{head}{pgl}dump d all local 10 pairs.txt c_pgl\n"), &["in.deck:20: dump:", "does not calculate local vector: name a column, c_pgl[k]"]);
+    fails_with(&format!("{head}compute e all erotate/sphere\ndump d all local 10 pairs.txt c_e[1]\n"), &["in.deck:20: dump:", "Dump local compute 'e' does not compute local info"]);
+    fails_with(&format!("{head}{pgl}dump d all local 10 pairs.txt index x\n"), &["in.deck:20: dump:", "dump local column 'x' is not supported"]);
+    fails_with(&format!("{head}{pgl}dump d all custom 10 atoms.txt id c_pgl[1]\n"), &["in.deck:20: dump:", "Dump custom compute 'pgl' does not compute per-atom info"]);
+    fails_with(&format!("{head}{pgl}dump d all local/gran/vtk 10 p*.vtk c_pgl\n"), &["in.deck:20: dump:", "'local/gran/vtk' is not supported"]);
+    fails_with(&format!("{head}{pgl}dump d all local 10 pairs.txt c_pgl[4]\nrun 1\n"), &["in.deck:21: run:", "dump d: compute pgl has no local column 4"]);
+}
+
+#[test]
+fn thermo_keywords_liggghts_lacks_are_refused_where_it_refuses_them() {
+    // HEAD and HOOKE are lines 1-18: the thermo_style line is 19.
+    let head = format!("{HEAD}{HOOKE}");
+    for k in ["pe", "press", "temp", "etotal"] {
+        fails_with(&format!("{head}thermo_style custom step {k}\n"), &["in.deck:19: thermo_style:", &format!("Invalid keyword in thermo_style custom command: '{k}' (LIGGGHTS 3.8 has no pe, press, temp")]);
+    }
+    fails_with(&format!("{head}thermo_style custom step kinetic\n"), &["in.deck:19:", "'kinetic' (eepa-dem knows step, elapsed"]);
+    fails_with(&format!("{head}variable r equal ramp(0,1)\nprint \"${{r}}\"\n"), &["in.deck:20: print:", "can only be used during a run"]);
+}
+
+#[test]
+fn surface_motion_and_curvature_name_their_errors() {
+    // HEAD and HOOKE are lines 1-18: the mesh line is 19.
+    let head = format!("{HEAD}{HOOKE}");
+    let plate = "fix plate all mesh/surface file plane.stl type 1";
+    fails_with_plane(&format!("{head}{plate} curvature 70\n"), &["in.deck:19: fix:", "0° < curvature < 60° required"]);
+    fails_with_plane(&format!("{head}{plate} curvature_tolerant maybe\n"), &["in.deck:19:", "'yes' or 'no' after 'curvature_tolerant'"]);
+    // The plane's triangles have 45° corners: a curvature of 50° makes the mesh bad.
+    fails_with_plane(
+        &format!("{head}{plate} curvature 50\nfix wall all wall/gran model hooke/stiffness tangential history mesh n_meshes 1 meshes plate\nrun 1\n"),
+        &["in.deck:21: run:", "Mesh plate: The minimum angle of the mesh element at line 2 (45.000°) is lower than the specified curvature (50.000000°)", "curvature_tolerant yes"],
+    );
+    fails_with_plane(&format!("{head}{plate} surface_ang_vel origin 0 0 0 axis 0 0 1\n"), &["in.deck:19:", "not enough arguments for 'surface_ang_vel'"]);
+    fails_with_plane(&format!("{head}{plate} surface_ang_vel center 0 0 0 axis 0 0 1 omega 2\n"), &["in.deck:19:", "expecting keyword 'origin'"]);
+    fails_with_plane(&format!("{head}{plate} surface_ang_vel origin 0 0 0 axis 0 0 0 omega 2\n"), &["in.deck:19:", "'axis' vector must me non-zero"]);
+    fails_with_plane(&format!("{head}{plate} surface_ang_vel origin 0 0 0 axis 0 0 1 omega v_w\n"), &["in.deck:19:", "surface_ang_vel omega does not exist: 'w'"]);
+    fails_with_plane(&format!("{head}variable s string x\n{plate} surface_vel v_s 0 0\n"), &["in.deck:20:", "surface_vel has invalid style (not equal-style): 's'"]);
+    fails_with_plane(&format!("{head}{plate} surface_vel 1 0 0 surface_ang_vel origin 0 0 0 axis 0 0 1 omega 2\n"), &["in.deck:19:", "cannot use 'surface_vel' and 'surface_ang_vel' together"]);
+    fails_with_plane(
+        &format!("{head}{plate} surface_ang_vel origin 0 0 0 axis 0 0 1 omega 2\nfix mv all move/mesh mesh plate linear 0 0 1\n"),
+        &["in.deck:20: fix:", "'surface_ang_vel': it cannot move as well"],
+    );
+    fails_with_plane(
+        &format!("{head}fix servo all mesh/surface/stress/servo file plane.stl type 1 surface_vel 1 0 0 com 0 0 0 ctrlPV force axis 0 0 1 target_val -1 vel_max 1\n"),
+        &["in.deck:19:", "a servo wall cannot have a 'surface_vel'"],
+    );
+}
+
+#[test]
+fn ave_time_mode_vector_names_its_errors() {
+    // HEAD and HOOKE are lines 1-18: the lines below start at 19.
+    let head = format!("{HEAD}{HOOKE}");
+    let red = "compute red all reduce sum vx vy vz\ncompute one all reduce sum vx\ncompute e all erotate/sphere\n";
+    fails_with(&format!("{head}{red}fix a all ave/time 1 1 10 c_e mode vector\n"), &["in.deck:22: fix:", "Fix ave/time compute e does not calculate a vector"]);
+    fails_with(&format!("{head}{red}fix a all ave/time 1 1 10 c_red c_one mode vector\n"), &["in.deck:22:", "Fix ave/time compute one does not calculate a vector"]);
+    fails_with(&format!("{head}{red}compute two all reduce sum vx vy\nfix a all ave/time 1 1 10 c_red c_two mode vector\n"), &["in.deck:23:", "columns are inconsistent lengths"]);
+    fails_with(&format!("{head}{red}variable v equal 1\nfix a all ave/time 1 1 10 v_v mode vector\n"), &["in.deck:23:", "mode vector takes c_ID and f_ID"]);
+    fails_with(&format!("{head}{red}fix a all ave/time 1 1 10 c_red[1] mode vector\n"), &["in.deck:22:", "a column of a global array"]);
+    fails_with(&format!("{head}{red}fix a all ave/time 1 1 10 c_red mode matrix\n"), &["in.deck:22:", "mode 'matrix' is not one of scalar, vector"]);
+    // f_a[i][j] of a one-vector average, and out of range.
+    fails_with(
+        &format!("{head}{red}fix a all ave/time 1 1 10 c_red mode vector\nthermo_style custom step f_a[1][1]\nrun 10\n"),
+        &["in.deck:24: run:", "fix a has no global array"],
+    );
+    fails_with(
+        &format!("{head}{red}fix a all ave/time 1 1 10 c_red c_red mode vector\nthermo_style custom step f_a[4][1]\nrun 10\n"),
+        &["in.deck:24: run:", "global array of 3 rows and 2 columns, [4][1] is out of range"],
+    );
+}
+
+#[test]
+fn a_new_thermo_style_drops_the_thermo_modify_settings_with_liggghts_warning() {
+    let head = format!("{HEAD}{HOOKE}");
+    let (code, out, err) = run(&format!("{head}thermo_modify format float %.3f\nthermo_style custom step ke\nthermo 5\nrun 10\n"));
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("WARNING: New thermo_style command, previous thermo_modify settings will be lost") || out.contains("WARNING: New thermo_style command"), "{out}{err}");
+    // The float format is LIGGGHTS' default again (%14.8g: 0 prints as 0, not 0.000).
+    assert!(out.lines().any(|l| l.split_whitespace().collect::<Vec<_>>() == ["10", "0"]), "{out}");
 }

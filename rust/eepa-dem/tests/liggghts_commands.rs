@@ -81,3 +81,70 @@ fn fix_adapt_growth_matches_liggghts_bit_for_bit_past_its_unsearched_pairs() {
     let (r0, r1) = (b[&first][6], b[&(25000, first.1)][6]);
     assert!(first.0 <= 250 && r1 > 1.17 * r0, "radius {r0} at step {} and {r1} at step 25000", first.0);
 }
+
+/// `compute pair/gran/local` written by `dump local`: eighteen spheres stacked in three
+/// overlapping layers on a floor (Hertz with shear history and cdt rolling friction) spring
+/// apart and settle; every 250 or 500 steps each touching pair's row, evaluated anew at
+/// output time, must be LIGGGHTS' to the bit: the default fields (pos, vel, id, force,
+/// torque, history, contactArea), then the others (delta, contactPoint, the normal and
+/// tangential parts of force and torque, with `index`). LIGGGHTS allows one such compute per
+/// run, so each set is its own run.
+fn pair_local_deck(fields: &str, ncols: usize, every: u32, file: &str) -> String {
+    let mut atoms = String::new();
+    for k in 0..18 {
+        let (iz, rest) = (k / 6, k % 6);
+        let (ix, iy) = (rest / 2, rest % 2);
+        let (x, y, z) = (-0.00099 + 0.00099 * ix as f64 + 0.0002 * iz as f64, -0.0005 + 0.00099 * iy as f64, 0.000499 + 0.00098 * iz as f64);
+        atoms += &format!("create_atoms 1 single {x:e} {y:e} {z:e} units box\nset atom {} diameter 0.001 density 2500\n", k + 1);
+    }
+    let index = if fields.is_empty() { "" } else { "index " };
+    let columns: Vec<String> = (1..=ncols).map(|k| format!("c_pgl[{k}]")).collect();
+    let formats = (if fields.is_empty() { "" } else { "%d " }).to_string() + &vec!["%.17g"; ncols].join(" ");
+    format!(
+        "{head}{HERTZ}fix floor all wall/gran model hertz tangential history rolling_friction cdt primitive type 2 zplane 0\n\
+         {atoms}compute pgl all pair/gran/local {fields}\nfix grav all gravity 9.81 vector 0 0 -1\nfix integr all nve/sphere\n\
+         dump pairs all local {every} {file} {index}{cols}\ndump_modify pairs format \"{formats}\"\nrun 3000\n",
+        head = deck_head(2, -0.01, 0.01),
+        cols = columns.join(" "),
+    )
+}
+
+#[test]
+fn pair_gran_local_rows_match_liggghts_bit_for_bit() {
+    for (fields, ncols, every) in [("", 25, 500), ("delta contactPoint force_tangential torque_tangential force_normal torque_normal id pos", 25, 250)] {
+        let dir = tempfile::tempdir().unwrap();
+        run_liggghts(dir.path(), &pair_local_deck(fields, ncols, every, "pairs.liggghts"));
+        run_dem(dir.path(), &pair_local_deck(fields, ncols, every, "pairs.dem"));
+        let [a, b] = ["pairs.liggghts", "pairs.dem"].map(|f| std::fs::read_to_string(dir.path().join(f)).unwrap());
+        assert_eq!(a, b, "dump local of pair/gran/local {fields:?} differs from LIGGGHTS'");
+        // The dump holds pairs: touching rows at most of its snapshots.
+        let rows = a.lines().filter(|l| l.split_whitespace().count() >= ncols).count();
+        assert!(rows > 40, "{fields:?}: only {rows} pair rows");
+    }
+}
+
+/// The thermo keywords of LIGGGHTS 3.8 beyond step, atoms and ke (elapsed, elaplong,
+/// erotate, density, fmax, fnorm, xy, time) and the formula functions that read the run's
+/// progress (ramp, swiggle, cwiggle, vdisplace), over two runs: every thermo row must be
+/// LIGGGHTS' text at %.17g.
+#[test]
+fn thermo_keywords_and_run_progress_functions_match_liggghts() {
+    let deck = pair_local_deck("", 25, 500, "unused")
+        .replace("compute pgl all pair/gran/local \n", "")
+        .replace("dump pairs all local 500 unused ", "variable r equal ramp(1,3)\nvariable w equal swiggle(0.5,0.2,0.0004)+cwiggle(0,0.1,0.0007)+vdisplace(1,2)\n#")
+        .replace("dump_modify pairs", "#")
+        .replace(
+            "run 3000\n",
+            "thermo_style custom step elapsed elaplong atoms ke erotate density fmax fnorm xy v_r v_w time\nthermo 100\nthermo_modify format float %.17g\nrun 1000\nrun 700\n",
+        );
+    assert!(deck.contains("ramp(1,3)") && !deck.contains("pair/gran/local"), "{deck}");
+    let dir = tempfile::tempdir().unwrap();
+    run_liggghts(dir.path(), &deck);
+    run_dem(dir.path(), &deck);
+    let rows = |f: &str| -> Vec<String> {
+        std::fs::read_to_string(dir.path().join(f)).unwrap().lines().filter(|l| l.split_whitespace().count() == 13 && l.split_whitespace().all(|w| w.parse::<f64>().is_ok())).map(String::from).collect()
+    };
+    let (a, b) = (rows("log.liggghts"), rows("log.dem"));
+    assert_eq!(a.len(), 19, "{a:?}");
+    assert_eq!(a, b, "thermo rows differ from LIGGGHTS'");
+}

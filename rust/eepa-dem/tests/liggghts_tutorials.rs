@@ -120,7 +120,10 @@ fn insert_stream_runs_to_its_end() {
 /// batch, frozen and moving at 2 m/s, is pushed through them (LIGGGHTS carries on through
 /// overlaps larger than a radius: its kinetic energy of rotation jumps 90-fold by step
 /// 73000). eepa-dem follows LIGGGHTS there, thermo for thermo to step 69000, and then stops
-/// with its unstable-run error naming the pair.
+/// with its unstable-run error naming the pair; with `-unstable warn` (the documented
+/// override) it warns and carries on as LIGGGHTS does, to the deck's end, where its last
+/// thermo row (1800 spheres after the insertion at step 100000) is LIGGGHTS' but for the
+/// last digit of the box volume.
 #[test]
 fn insert_stream_reset_timestep_follows_liggghts_until_its_frozen_spheres_pass_through_each_other() {
     let dir = tutorial("insert_stream");
@@ -135,12 +138,28 @@ fn insert_stream_reset_timestep_follows_liggghts_until_its_frozen_spheres_pass_t
     );
     let log = std::fs::read_to_string(dir.path().join("log.dem")).unwrap();
     // LIGGGHTS' own thermo rows at the restart and at 69000 (step atoms ke c_1 vol).
-    for row in ["50000 1200 2182.3925 0.0032838553", "50001 1200 2148.7748 0.0032839639", "69000 1200 3344.54"] {
+    let has_row = |log: &str, row: &str| {
         let words: Vec<&str> = row.split_whitespace().collect();
-        assert!(
-            log.lines().any(|l| { let w: Vec<&str> = l.split_whitespace().collect(); w.len() >= words.len() && words.iter().zip(&w).all(|(a, b)| b.starts_with(a)) }),
-            "no thermo row {row} in the log"
-        );
+        log.lines().any(|l| {
+            let w: Vec<&str> = l.split_whitespace().collect();
+            w.len() >= words.len() && words.iter().zip(&w).all(|(a, b)| b.starts_with(a))
+        })
+    };
+    for row in ["50000 1200 2182.3925 0.0032838553", "50001 1200 2148.7748 0.0032839639", "69000 1200 3344.54"] {
+        assert!(has_row(&log, row), "no thermo row {row} in the log");
+    }
+    let out = assert_cmd::Command::cargo_bin("eepa-dem")
+        .unwrap()
+        .current_dir(dir.path())
+        .args(["-in", "in.insert_stream_reset_timestep", "-log", "log.warn", "-screen", "none", "-unstable", "warn"])
+        .output()
+        .unwrap();
+    let log = std::fs::read_to_string(dir.path().join("log.warn")).unwrap();
+    assert!(out.status.success(), "{}\n{}", String::from_utf8_lossy(&out.stderr), &log[log.len().saturating_sub(2000)..]);
+    assert!(log.contains("WARNING: unstable run at step 70000") && log.contains("the run carries on (-unstable warn)"), "no warning in the log");
+    // LIGGGHTS' rows at the insertion of step 100000 and at the end (step atoms ke c_1, vol to 7 digits).
+    for row in ["100000 1800 6217.3927 0.30196506 653.6743", "100001 1800 6217.4984 0.30196506 653.6743"] {
+        assert!(has_row(&log, row), "no thermo row {row} in the log");
     }
 }
 

@@ -333,3 +333,73 @@ fn a_servo_wall_pressing_spheres_matches_liggghts() {
     let last = rows.last().unwrap();
     assert!(last[12] < 0.0012 && last[5].abs() > 0.01, "centre z {} force z {}", last[12], last[5]);
 }
+
+/// Surface motion without moving nodes: a roller-like plate (`surface_ang_vel` about an
+/// off-centre vertical axis, ω from an equal-style variable of time) under two spheres, then
+/// the same plate as a belt whose x speed is a variable (`surface_vel v_vx 0.001 0`, with
+/// `curvature 30`): LIGGGHTS sets such velocities anew before every step's forces, and the
+/// variable parts are 0 until the first step. Compared bit for bit.
+fn roller_deck(file: &str) -> String {
+    format!(
+        "{head}{HERTZ}variable w equal 5+2000*time\nvariable vx equal -0.002+3*time\n\
+         fix plate all mesh/surface/stress file plane.stl type 2 move 0 0 -0.002 surface_ang_vel origin 0.0005 -0.0003 -0.002 axis 0 0.1 1 omega v_w\n\
+         fix wall all wall/gran model hertz tangential history rolling_friction cdt mesh n_meshes 1 meshes plate\n\
+         create_atoms 1 single 0.0015 0.001 -0.0015 units box\nset atom 1 diameter 0.001 density 2500\n\
+         create_atoms 1 single -0.001 -0.002 -0.0014 units box\nset atom 2 diameter 0.0012 density 2500\n\
+         fix grav all gravity 9.81 vector 0 0 -1\nfix integr all nve/sphere\n{dump}\
+         thermo_style custom step atoms ke f_plate[1] f_plate[2] f_plate[3]\nthermo 100\nthermo_modify format float %.17g\nrun 2500\n\
+         unfix wall\nunfix plate\n\
+         fix plate all mesh/surface/stress file plane.stl type 2 move 0 0 -0.002 surface_vel v_vx 0.001 0 curvature 30\n\
+         fix wall all wall/gran model hertz tangential history rolling_friction cdt mesh n_meshes 1 meshes plate\nrun 2500\n",
+        head = deck_head(2, -0.01, 0.01),
+        dump = dump_lines(file),
+    )
+}
+
+#[test]
+fn spheres_on_a_roller_and_a_variable_belt_match_liggghts() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("plane.stl"), plane_stl(0.004)).unwrap();
+    run_liggghts(dir.path(), &roller_deck("dump.liggghts"));
+    run_dem(dir.path(), &roller_deck("dump.dem"));
+    assert_same_history(dir.path(), "hertz spheres on a surface_ang_vel roller and a surface_vel belt, both from variables");
+    assert_same_thermo(dir.path(), "roller and belt force");
+    // The surface dragged the spheres: sphere 1 moved in x and y during the roller phase.
+    let d = read_dump(&dir.path().join("dump.dem"));
+    let at = |step: u64| d[&(step, 1)].clone();
+    let moved = (at(2500)[0] - at(0)[0]).hypot(at(2500)[1] - at(0)[1]);
+    assert!(moved > 1e-6, "sphere 1 moved {moved} m on the roller");
+}
+
+/// `fix ave/time ... mode vector`: the plate's nine stress values (force, torque, reference
+/// point) averaged element by element, one vector alone and the same vector twice (a global
+/// array, `f_av2[row][value]`, with `ave running`), and a compute reduce's vector with
+/// `ave window 3`; the files and the thermo columns that read them must be LIGGGHTS'.
+fn ave_vector_deck(file: &str) -> String {
+    turntable_deck(file).replace(
+        "fix spin all move/mesh",
+        "compute red all reduce sum vx vy vz\n\
+         fix av all ave/time 10 5 100 f_table mode vector file av.txt\n\
+         fix av2 all ave/time 20 2 100 f_table f_table mode vector ave running file av2.txt title3 \"# rows\"\n\
+         fix av3 all ave/time 1 1 50 c_red mode vector ave window 3 file av3.txt\n\
+         thermo_style custom step atoms f_av[3] f_av2[3][2] f_av2[9][1] f_av3[1] f_av3[3] f_av[1] f_av[2] f_av[7] f_av2[1][1] f_av3[2]\nthermo_modify format float %.17g\n\
+         fix spin all move/mesh",
+    )
+}
+
+#[test]
+fn ave_time_mode_vector_matches_liggghts() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("plane.stl"), plane_stl(0.004)).unwrap();
+    let deck = ave_vector_deck("dump.liggghts");
+    assert!(deck.contains("mode vector file av.txt"), "the turntable deck changed");
+    let read = |f: &str| std::fs::read_to_string(dir.path().join(f)).unwrap();
+    run_liggghts(dir.path(), &deck);
+    let liggghts: Vec<String> = ["av.txt", "av2.txt", "av3.txt"].iter().map(|f| read(f)).collect();
+    run_dem(dir.path(), &ave_vector_deck("dump.dem"));
+    for (k, f) in ["av.txt", "av2.txt", "av3.txt"].iter().enumerate() {
+        assert_eq!(liggghts[k], read(f), "{f} differs from LIGGGHTS'");
+        assert!(liggghts[k].lines().count() > 50, "{f}: {}", liggghts[k]);
+    }
+    assert_same_thermo(dir.path(), "ave/time mode vector and array values");
+}

@@ -13,6 +13,20 @@ impl Engine {
         let norm = |v: f64| if self.thermo.norm && natoms > 0 { v / natoms as f64 } else { v };
         Ok(match keyword {
             "step" => ThermoValue::Int(self.step as i64),
+            // Without `run ... start/stop` LIGGGHTS' beginstep is the run's first step.
+            "elapsed" | "elaplong" => ThermoValue::Int(self.step as i64 - self.run_first as i64),
+            // Thermo's own compute erotate: 0 + erotate/sphere of every sphere.
+            "erotate" => ThermoValue::Float(norm(0.0 + crate::output::compute::rotational_energy(&self.scene, 1))),
+            "density" => {
+                let d = self.scene.domain().map_err(|e| format!("thermo keyword 'density': {e}"))?;
+                let mass: f64 = self.scene.particles.mass.iter().fold(0.0, |a, m| a + m);
+                ThermoValue::Float(1.0 * mass / ((d.hi[0] - d.lo[0]) * (d.hi[1] - d.lo[1]) * (d.hi[2] - d.lo[2])))
+            }
+            "fmax" => ThermoValue::Float(self.scene.particles.f.iter().fold(0.0, |m: f64, f| m.max(f[0].abs()).max(f[1].abs()).max(f[2].abs()))),
+            "fnorm" => ThermoValue::Float(self.scene.particles.f.iter().fold(0.0, |s, f| s + (f[0] * f[0] + f[1] * f[1] + f[2] * f[2])).sqrt()),
+            // Orthogonal boxes only: no tilt; one partition.
+            "xy" | "xz" | "yz" => ThermoValue::Float(0.0),
+            "part" => ThermoValue::Int(0),
             "atoms" => ThermoValue::Int(natoms as i64),
             "ke" => ThermoValue::Float(norm(kinetic_energy(&self.scene, 1))),
             "time" => ThermoValue::Float(self.time()),
@@ -45,32 +59,55 @@ impl Engine {
         })
     }
 
-    /// `c_ID`, `c_ID[i]`, `f_ID`, `f_ID[i]`.
-    pub fn reference_value(&self, reference: &str, kind: char) -> Result<f64, String> {
-        let body = &reference[2..];
-        let (id, index) = match body.split_once('[') {
-            Some((id, rest)) => {
-                let idx = rest.strip_suffix(']').ok_or_else(|| format!("malformed reference '{reference}'"))?;
-                (id, Some(positive(idx, "index")?))
-            }
-            None => (body, None),
-        };
+    /// The whole global vector of `c_ID` or `f_ID` (fix ave/time mode vector).
+    pub fn vector_values(&self, reference: &str) -> Result<Vec<f64>, String> {
+        let (kind, id) = reference.split_at(2);
+        if id.contains('[') {
+            return Err(format!("'{reference}': a column of a global array is not supported in fix ave/time mode vector; give c_ID or f_ID of a global vector"));
+        }
         match kind {
-            'c' => {
+            "c_" => {
                 let c = self.computes.iter().find(|c| c.id() == id).ok_or_else(|| format!("compute '{id}' does not exist"))?;
                 let view = ComputeView { scene: &self.scene, computes: &self.computes };
-                match index {
-                    None => c.scalar(&view),
-                    Some(i) => c.vector(i, &view),
-                }
+                (1..=c.vector_len()).map(|k| c.vector(k, &view)).collect()
             }
-            _ => {
+            "f_" => {
                 let f = self.fixes.iter().find(|f| f.id() == id).ok_or_else(|| format!("fix '{id}' does not exist"))?;
-                match index {
-                    None => f.scalar(&self.scene),
-                    Some(i) => f.vector(i, &self.scene),
-                }
+                (1..=f.vector_len(&self.scene)).map(|k| f.vector(k, &self.scene)).collect()
             }
+            _ => Err(format!("'{reference}' is not a c_ or f_ reference")),
+        }
+    }
+
+    /// The length of the global vector of `c_ID` or `f_ID` (0 if it has none), or why it
+    /// cannot be told.
+    pub fn vector_length(&self, reference: &str) -> Result<usize, String> {
+        let (kind, id) = reference.split_at(2);
+        match kind {
+            "c_" => self.computes.iter().find(|c| c.id() == id).map(|c| c.vector_len()).ok_or_else(|| format!("Compute ID '{id}' for fix ave/time does not exist")),
+            _ => self.fixes.iter().find(|f| f.id() == id).map(|f| f.vector_len(&self.scene)).ok_or_else(|| format!("Fix ID '{id}' for fix ave/time does not exist")),
+        }
+    }
+
+    /// `c_ID`, `c_ID[i]`, `f_ID`, `f_ID[i]`, `f_ID[i][j]`: through the same lookups as
+    /// formulas (`EvalContext::compute_value`, `fix_value`).
+    pub fn reference_value(&self, reference: &str, kind: char) -> Result<f64, String> {
+        let body = &reference[2..];
+        let (id, indices) = match body.split_once('[') {
+            Some((id, rest)) => {
+                let inner = rest.strip_suffix(']').ok_or_else(|| format!("malformed reference '{reference}'"))?;
+                let indices = inner.split("][").map(|k| positive(k, "index")).collect::<Result<Vec<_>, _>>()?;
+                if indices.len() > 2 {
+                    return Err(format!("malformed reference '{reference}': at most two indices"));
+                }
+                (id, indices)
+            }
+            None => (body, Vec::new()),
+        };
+        use eepa_deck::EvalContext;
+        match kind {
+            'c' => self.compute_value(id, &indices),
+            _ => self.fix_value(id, &indices),
         }
     }
 }
@@ -102,7 +139,8 @@ impl eepa_deck::EvalContext for Engine {
         match indices {
             [] => f.scalar(&self.scene),
             [i] => f.vector(*i, &self.scene),
-            _ => Err(format!("fix '{id}': array references are not supported")),
+            [i, j] => f.array(*i, *j, &self.scene),
+            _ => Err(format!("fix '{id}': more than two indices")),
         }
     }
 
@@ -214,6 +252,11 @@ impl eepa_deck::EvalContext for Engine {
             ([_, _], _) => Err(format!("compute '{id}': array references are not supported")),
             _ => Ok(None),
         }
+    }
+
+    fn run_progress(&self) -> Result<eepa_deck::RunProgress, String> {
+        let (begin, end) = self.run_range.ok_or("this function can only be used during a run (LIGGGHTS: 'Cannot use ramp in variable between runs')")?;
+        Ok(eepa_deck::RunProgress { step: self.step as i64, begin_step: begin as i64, end_step: end as i64, dt: self.settings.dt })
     }
 
     fn has_global_property(&self, name: &str) -> Result<bool, String> {

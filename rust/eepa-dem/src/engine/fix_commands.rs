@@ -9,7 +9,7 @@ use crate::scene::walls::Primitive;
 use crate::step::fix::Fix;
 use crate::step::fixes::ave_time::FixAveTime;
 use crate::step::fixes::insert::{Insert, ParticleDistribution, ParticleTemplate};
-use crate::step::fixes::mesh::{MeshSurface, Motion, MoveMesh};
+use crate::step::fixes::mesh::{MeshSurface, Motion, MoveMesh, SurfaceMotion};
 use crate::step::fixes::print::FixPrint;
 use crate::step::fixes::wall_gran::{WallGran, WallTarget};
 use crate::step::fixes::{Gravity, NveSphere, PropertyGlobal, RollingPass};
@@ -84,7 +84,8 @@ impl Engine {
                         },
                     }
                 };
-                Box::new(FixAveTime::parse(id, rest, self.step, &check)?)
+                let length = |v: &str| self.vector_length(v);
+                Box::new(FixAveTime::parse(id, rest, self.step, &check, &length)?)
             }
             other => return Err(format!("fix style '{other}' is not supported")),
         };
@@ -166,7 +167,16 @@ impl Engine {
         // angle in degrees).
         let mut ops: Vec<(&str, [f64; 4])> = Vec::new();
         let mut reference_point = None;
-        let mut surface_vel = None;
+        let mut surface_motion: Option<SurfaceMotion> = None;
+        let mut surface_keywords = 0;
+        let (mut curvature, mut curvature_tolerant) = (None, false);
+        let equal_variable = |name: &str, what: &str| -> Result<String, String> {
+            match vars.and_then(|d| d.variable_is_equal(name)) {
+                Some(true) => Ok(name.to_string()),
+                Some(false) => Err(format!("Variable for fix {style} {what} has invalid style (not equal-style): '{name}'")),
+                None => Err(format!("Variable name for fix {style} {what} does not exist: '{name}'")),
+            }
+        };
         let mut wear = false;
         let stress = style != "mesh/surface";
         let mut servo = None;
@@ -184,8 +194,20 @@ impl Engine {
                     precision = Some(p);
                     i += 2;
                 }
-                "verbose" | "curvature_tolerant" | "heal" => {
+                "verbose" | "heal" => {
                     arg(args, i + 1, "a value")?;
+                    i += 2;
+                }
+                "curvature_tolerant" => {
+                    curvature_tolerant = crate::scene::parse::yes_no(args, i)?;
+                    i += 2;
+                }
+                "curvature" => {
+                    let degrees = number(arg(args, i + 1, "curvature DEGREES")?, "curvature")?;
+                    if degrees <= 0. || degrees > 60. {
+                        return Err("0° < curvature < 60° required".into());
+                    }
+                    curvature = Some((degrees * std::f64::consts::PI / 180.).cos());
                     i += 2;
                 }
                 "move" => {
@@ -217,13 +239,48 @@ impl Engine {
                     i += 7;
                 }
                 "surface_vel" => {
-                    if args[i + 1..].iter().take(3).any(|w| w.starts_with("v_")) {
-                        return Err("'surface_vel' with variables (v_NAME) is not supported; give constant velocities".into());
+                    if args.len() < i + 4 {
+                        return Err("not enough arguments for 'surface_vel': VX VY VZ".into());
                     }
-                    surface_vel = Some(vec3(args, i + 1, "surface_vel")?);
+                    // A v_NAME part is 0 until the first step's pre_force evaluates it.
+                    let mut value = [0.0; 3];
+                    let mut vars: [Option<String>; 3] = Default::default();
+                    for d in 0..3 {
+                        match args[i + 1 + d].strip_prefix("v_") {
+                            Some(name) => vars[d] = Some(equal_variable(name, "surface_vel")?),
+                            None => value[d] = number(&args[i + 1 + d], "surface_vel")?,
+                        }
+                    }
+                    surface_motion = Some(SurfaceMotion::Vel { value, vars });
+                    surface_keywords += 1;
                     i += 4;
                 }
-                "surface_ang_vel" => return Err("fix mesh/surface keyword 'surface_ang_vel' is not supported".into()),
+                "surface_ang_vel" => {
+                    if args.len() < i + 11 {
+                        return Err("not enough arguments for 'surface_ang_vel': origin X Y Z axis X Y Z omega W".into());
+                    }
+                    if args[i + 1] != "origin" {
+                        return Err("expecting keyword 'origin' after 'rotation'".into());
+                    }
+                    if args[i + 5] != "axis" {
+                        return Err("expecting keyword 'axis' after definition of 'origin'".into());
+                    }
+                    if args[i + 9] != "omega" {
+                        return Err("expecting keyword 'omega' after definition of 'axis'".into());
+                    }
+                    let origin = vec3(args, i + 2, "surface_ang_vel origin")?;
+                    let axis = vec3(args, i + 6, "surface_ang_vel axis")?;
+                    if (axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]).sqrt() < 0.00001 {
+                        return Err("'axis' vector must me non-zero".into());
+                    }
+                    let (omega, var) = match args[i + 10].strip_prefix("v_") {
+                        Some(name) => (0.0, Some(equal_variable(name, "surface_ang_vel omega")?)),
+                        None => (number(&args[i + 10], "surface_ang_vel omega")?, None),
+                    };
+                    surface_motion = Some(SurfaceMotion::Spin { origin, axis, omega, var });
+                    surface_keywords += 1;
+                    i += 11;
+                }
                 "reference_point" if stress => {
                     reference_point = Some(vec3(args, i + 1, "reference_point")?);
                     i += 4;
@@ -249,6 +306,12 @@ impl Engine {
                 other => return Err(format!("fix {style} keyword '{other}' is not supported")),
             }
         }
+        if surface_keywords > 1 {
+            return Err("cannot use 'surface_vel' and 'surface_ang_vel' together".into());
+        }
+        if servo.is_some() && surface_motion.is_some() {
+            return Err("a servo wall cannot have a 'surface_vel' or 'surface_ang_vel' as well (LIGGGHTS: the mesh property 'v' exists already)".into());
+        }
         if style == "mesh/surface/stress/servo" && servo.is_none() {
             return Err("please define 'ctrlPV' for the mesh (mesh/surface/stress/servo needs com, ctrlPV, axis, target_val and vel_max)".into());
         }
@@ -269,10 +332,14 @@ impl Engine {
                 _ => mesh.scale(v[0]),
             }
         }
+        if let Some(c) = curvature {
+            mesh.curvature = c;
+        }
+        mesh.curvature_tolerant = curvature_tolerant;
         mesh.refresh_surface();
         mesh.build_topology();
-        if let Some(v) = surface_vel {
-            mesh.set_surface_velocity(v);
+        if let Some(m) = &surface_motion {
+            m.apply(&mut mesh);
         }
         if wear {
             mesh.wear = Some(crate::scene::mesh::Wear::default());
@@ -292,7 +359,9 @@ impl Engine {
             self.scene.meshes.push(mesh);
         }
         self.out.line(&format!("Import and parallelization of mesh {id} containing {ntri} triangle(s) successful"));
-        Ok(Box::new(MeshSurface { id: id.into(), stress, rebuild_pending: false, servo, servo_target: None }))
+        // Only a variable surface motion needs the fix at run time.
+        let surface = surface_motion.filter(|m| m.has_variables());
+        Ok(Box::new(MeshSurface { id: id.into(), stress, rebuild_pending: false, servo, servo_target: None, surface }))
     }
 
     pub(super) fn move_mesh(&mut self, id: &str, args: &[String], vars: Option<VariableReader>) -> Result<MoveMesh, String> {
@@ -303,8 +372,9 @@ impl Engine {
         if self.scene.mesh_index(&mesh_id).is_none() {
             return Err(format!("mesh fix '{mesh_id}' does not exist"));
         }
-        if self.scene.mesh_index(&mesh_id).is_some_and(|k| self.scene.meshes[k].surface_velocity.is_some()) {
-            return Err(format!("mesh '{mesh_id}' has a 'surface_vel': it cannot move as well (LIGGGHTS: the mesh property 'v' exists already)"));
+        let surface = |m: &Mesh| m.surface_velocity.is_some() || (m.node_velocity.is_some() && !m.moving);
+        if self.scene.mesh_index(&mesh_id).is_some_and(|k| surface(&self.scene.meshes[k])) {
+            return Err(format!("mesh '{mesh_id}' has a 'surface_vel' or 'surface_ang_vel': it cannot move as well (LIGGGHTS: the mesh property 'v' exists already)"));
         }
         if self.fixes.iter().any(|f| f.as_any().downcast_ref::<MoveMesh>().is_some_and(|m| m.mesh_id == mesh_id && m.id != id)) {
             return Err(format!("mesh '{mesh_id}' is moved by another move/mesh fix already (only one is supported)"));

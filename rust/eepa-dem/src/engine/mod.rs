@@ -85,6 +85,12 @@ pub struct Engine {
     pub progress: bool,
     /// Whether any run has set up (for `run N pre no`).
     pub has_run: bool,
+    /// The first and last step of the run under way (LIGGGHTS' update->firststep and
+    /// laststep, which `run` without start/stop also makes beginstep and endstep); `None`
+    /// between runs. `ramp()`, `vdisplace()`, `swiggle()` and `cwiggle()` read it.
+    pub run_range: Option<(u64, u64)>,
+    /// The first step of the latest run (thermo `elapsed` counts from it, between runs too).
+    pub run_first: u64,
     /// A fix was added or removed since the last set-up.
     pub fixes_changed: bool,
     /// Fix states read by `read_restart`, waiting for the deck to re-create a fix of the same
@@ -116,6 +122,8 @@ impl Engine {
             group_users: Vec::new(),
             progress: true,
             has_run: false,
+            run_range: None,
+            run_first: 0,
             fixes_changed: false,
             restart_states: Vec::new(),
         }
@@ -160,7 +168,12 @@ impl Engine {
                 self.thermo.every = integer(arg(args, 0, "thermo N")?, "thermo interval")?.max(0) as u64;
                 Ok(())
             }
-            "thermo_style" => self.thermo.set_style(args),
+            "thermo_style" => {
+                if self.thermo.set_style(args)? {
+                    self.out.warning("New thermo_style command, previous thermo_modify settings will be lost");
+                }
+                Ok(())
+            }
             "thermo_modify" => self.thermo.modify(args),
             "dump" => self.dump(args),
             "dump_modify" => self.dump_modify(args),

@@ -1,7 +1,7 @@
 //! Output commands: computes and dumps.
 
 use super::{arg, Engine};
-use crate::output::compute::{Compute, ContactAtom, ErotateSphere, PropertyAtom, Reduce};
+use crate::output::compute::{Compute, ContactAtom, ErotateSphere, PairGranLocal, PropertyAtom, Reduce};
 use crate::output::dump::DumpCustom;
 
 impl Engine {
@@ -22,12 +22,22 @@ impl Engine {
             }
             "contact/atom" => Box::new(ContactAtom::parse(&args[0], groupbit, &args[3..])?),
             "property/atom" => Box::new(PropertyAtom::parse(&args[0], groupbit, &args[3..])?),
+            "pair/gran/local" => {
+                if self.step > 0 {
+                    return Err("Compute pair/gran/local: Need to define this compute before first run (LIGGGHTS 3.8 refuses it later)".into());
+                }
+                if self.computes.iter().any(|c| c.as_pair_local().is_some()) {
+                    return Err("Pair gran allows only one compute of type pair/local".into());
+                }
+                Box::new(PairGranLocal::parse(&args[0], groupbit, &args[3..])?)
+            }
+            "wall/gran/local" => return Err("compute style 'wall/gran/local' is not supported (pair/gran/local is)".into()),
             "reduce" => {
                 let computes = &self.computes;
                 let cols = |cid: &str| computes.iter().find(|c| c.id() == cid).map(|c| c.peratom_columns());
                 Box::new(Reduce::parse(&args[0], groupbit, &args[3..], &cols)?)
             }
-            other => return Err(format!("compute style '{other}' is not supported (erotate/sphere, contact/atom, property/atom, reduce)")),
+            other => return Err(format!("compute style '{other}' is not supported (erotate/sphere, contact/atom, property/atom, pair/gran/local, reduce)")),
         };
         self.computes.push(c);
         self.uses_group(format!("compute {}", args[0]), &args[1]);
@@ -64,6 +74,14 @@ impl Engine {
             }
         }
         for (cid, col) in d.compute_columns() {
+            if d.style == crate::output::dump::DumpStyle::Local {
+                let c = self.computes.iter().find(|c| c.id() == cid).ok_or_else(|| format!("Could not find dump local compute ID '{cid}'"))?;
+                match (c.as_pair_local(), col) {
+                    (None, _) => return Err(format!("Dump local compute '{cid}' does not compute local info")),
+                    (Some(_), None) => return Err(format!("Dump local compute '{cid}' does not calculate local vector: name a column, c_{cid}[k]")),
+                    _ => continue,
+                }
+            }
             let c = self.computes.iter().find(|c| c.id() == cid).ok_or_else(|| format!("Could not find dump custom compute ID '{cid}'"))?;
             match (c.peratom_columns(), col) {
                 (None, _) => return Err(format!("Dump custom compute '{cid}' does not compute per-atom info")),

@@ -70,6 +70,7 @@ fn answer(engine: &Engine, requests: &[DeckRequest], vars: Option<VariableReader
                 };
                 Ok(DeckAnswer::Number(value))
             }
+            DeckRequest::Vector(reference) => Ok(DeckAnswer::Vector(engine.vector_values(reference)?)),
             DeckRequest::PerAtom(name) => {
                 let deck = vars.ok_or_else(no_deck)?;
                 match (deck.atom(engine, name)?, deck.variable_is_equal(name)) {
@@ -181,9 +182,25 @@ fn write_dumps(engine: &mut Engine, setup: bool) -> Result<(), String> {
             continue;
         }
         let mut computed = Vec::new();
+        // The touching pairs, evaluated once per snapshot for the local computes.
+        let mut pairs = None;
         for (cid, col) in engine.dumps[k].compute_columns() {
-            let c = engine.computes.iter().find(|c| c.id() == cid).ok_or_else(|| format!("dump {}: compute '{cid}' does not exist", engine.dumps[k].id))?;
-            computed.push(c.peratom(&ComputeView { scene: &engine.scene, computes: &engine.computes }, col)?);
+            let dump = &engine.dumps[k];
+            let c = engine.computes.iter().find(|c| c.id() == cid).ok_or_else(|| format!("dump {}: compute '{cid}' does not exist", dump.id))?;
+            let local = dump.style == crate::output::dump::DumpStyle::Local;
+            match (local, c.as_pair_local()) {
+                (true, Some(pgl)) => {
+                    let records = pairs.get_or_insert_with(|| step::local::pair_contacts(&engine.scene, &engine.state, &engine.settings));
+                    let history = engine.state.law.as_ref().map_or(0, |l| l.history_len);
+                    let columns = pgl.columns(&engine.scene, records, history);
+                    let k = col.ok_or_else(|| format!("dump {}: compute {cid} has {} local columns: name one as c_{cid}[k]", dump.id, columns.len()))?;
+                    let column = columns.into_iter().nth(k - 1).ok_or_else(|| format!("dump {}: compute {cid} has no local column {k}", dump.id))?;
+                    computed.push(column);
+                }
+                (true, None) => return Err(format!("dump {}: compute {cid} ({}) does not calculate local data (pair/gran/local does)", dump.id, c.style())),
+                (false, Some(_)) => return Err(format!("dump {}: compute {cid} calculates local data, which 'dump local' writes, not per-atom values", dump.id)),
+                (false, None) => computed.push(c.peratom(&ComputeView { scene: &engine.scene, computes: &engine.computes }, col)?),
+            }
         }
         let Engine { dumps, scene, .. } = &mut *engine;
         dumps[k].write(scene, step, &computed)?;
@@ -209,9 +226,15 @@ fn run_loop(engine: &mut Engine, opts: RunOptions, vars: Option<VariableReader>)
     if !opts.pre && engine.has_run && stale {
         engine.out.warning("run pre no after fixes or atoms changed: setting up the run anyway");
     }
+    engine.run_range = Some((engine.step, engine.step + opts.steps));
+    engine.run_first = engine.step;
     if full {
         engine.out.line("Setting up run ...");
-        setup(engine, vars)?;
+        let set_up = setup(engine, vars);
+        if set_up.is_err() {
+            engine.run_range = None;
+        }
+        set_up?;
     }
     engine.state.run_started = Some(Instant::now());
     engine.state.builds = 0;
@@ -245,6 +268,7 @@ fn run_loop(engine: &mut Engine, opts: RunOptions, vars: Option<VariableReader>)
         Ok(())
     })();
     engine.out.flush();
+    engine.run_range = None;
     result?;
     // Verlet::cleanup → Update::update_time: the next run's time counts from this run's end,
     // atime + (step − atimestep) dt, which is not step · dt in the last bits.

@@ -6,10 +6,13 @@
 //!   (compute_contact_atom.cpp: a fresh list, distance ≤ sum of radii);
 //! - `property/atom f1 f2 ...`: per-atom quantities (radius, mass, x, vz, ...), one column
 //!   per field (`c_ID[k]` with several);
+//! - `pair/gran/local ...`: per touching pair (local rows), see [`PairGranLocal`];
 //! - `reduce sum|min|max|ave in1 in2 ...` (compute_reduce.cpp): over the group, of x y z vx vy
 //!   vz fx fy fz or a per-atom compute `c_ID` / `c_ID[k]`; a global scalar with one input, a
 //!   vector with several. `ave` divides the sum by the group's atom count; min and max of an
 //!   empty group are ±1e20.
+
+use eepa_law::Vec3;
 
 use crate::scene::particles::INERTIA;
 use crate::scene::Scene;
@@ -31,6 +34,10 @@ pub trait Compute {
     fn vector(&self, _index: usize, _engine: &ComputeView) -> Result<f64, String> {
         Err(format!("compute {} ({}) has no global vector", self.id(), self.style()))
     }
+    /// Length of the global vector (LIGGGHTS' size_vector); 0 without one.
+    fn vector_len(&self) -> usize {
+        0
+    }
     /// Number of per-atom columns: None without per-atom values, Some(0) for one value per
     /// atom (LIGGGHTS' size_peratom_cols), Some(n) for n columns.
     fn peratom_columns(&self) -> Option<usize> {
@@ -40,6 +47,10 @@ pub trait Compute {
     /// one-column compute).
     fn peratom(&self, _engine: &ComputeView, _column: Option<usize>) -> Result<Vec<f64>, String> {
         Err(format!("compute {} ({}) does not calculate per-atom values", self.id(), self.style()))
+    }
+    /// The pair contacts' compute, whose local rows `dump local` writes.
+    fn as_pair_local(&self) -> Option<&PairGranLocal> {
+        None
     }
 }
 
@@ -57,16 +68,22 @@ impl Compute for ErotateSphere {
         "erotate/sphere"
     }
     fn scalar(&self, engine: &ComputeView) -> Result<f64, String> {
-        let p = &engine.scene.particles;
-        let mut sum = 0.0;
-        for i in 0..p.len() {
-            if p.mask[i] & self.groupbit != 0 {
-                let w = p.omega[i];
-                sum += (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]) * p.radius[i] * p.radius[i] * p.mass[i];
-            }
-        }
-        Ok(sum * (0.5 * 1.0 * INERTIA))
+        Ok(rotational_energy(engine.scene, self.groupbit))
     }
+}
+
+/// Rotational kinetic energy Σ ½ I ω², I = 0.4 m R², of group `groupbit`, in
+/// compute_erotate_sphere.cpp's operations (thermo `erotate` too).
+pub fn rotational_energy(scene: &Scene, groupbit: u32) -> f64 {
+    let p = &scene.particles;
+    let mut sum = 0.0;
+    for i in 0..p.len() {
+        if p.mask[i] & groupbit != 0 {
+            let w = p.omega[i];
+            sum += (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]) * p.radius[i] * p.radius[i] * p.mass[i];
+        }
+    }
+    sum * (0.5 * 1.0 * INERTIA)
 }
 
 /// Translational kinetic energy Σ ½ m v² of group `groupbit` (compute_ke.cpp; thermo `ke`).
@@ -364,6 +381,9 @@ impl Compute for Reduce {
         }
         self.one(engine, 0)
     }
+    fn vector_len(&self) -> usize {
+        if self.inputs.len() > 1 { self.inputs.len() } else { 0 }
+    }
     fn vector(&self, index: usize, engine: &ComputeView) -> Result<f64, String> {
         if self.inputs.len() == 1 {
             return Err(format!("compute {} reduces one input: it has a global scalar (c_{}), no vector", self.id, self.id));
@@ -372,5 +392,142 @@ impl Compute for Reduce {
             return Err(format!("compute {} has a global vector of {} values, index {index} is out of range", self.id, self.inputs.len()));
         }
         self.one(engine, index - 1)
+    }
+}
+
+/// `compute ID group pair/gran/local [pos] [vel] [id] [force] [force_normal]
+/// [force_tangential] [torque] [torque_normal] [torque_tangential] [history] [contactArea]
+/// [delta] [contactPoint]` (compute_pair_gran_local.cpp): one row per touching pair of the
+/// group, its columns in LIGGGHTS' fixed order whatever the order of the keywords; without
+/// keywords pos, vel, id, force, torque, history and contactArea. The force and torque are
+/// the contact's on the first sphere, evaluated anew at output time (`step::local`).
+pub struct PairGranLocal {
+    pub id: String,
+    pub groupbit: u32,
+    fields: Vec<LocalField>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+enum LocalField {
+    Pos,
+    Vel,
+    Id,
+    Force,
+    ForceNormal,
+    ForceTangential,
+    Torque,
+    TorqueNormal,
+    TorqueTangential,
+    History,
+    ContactArea,
+    Delta,
+    ContactPoint,
+}
+
+impl PairGranLocal {
+    pub fn parse(id: &str, groupbit: u32, args: &[String]) -> Result<PairGranLocal, String> {
+        use LocalField::*;
+        let mut fields = Vec::new();
+        for a in args {
+            fields.push(match a.as_str() {
+                "pos" => Pos,
+                "vel" => Vel,
+                "id" => Id,
+                "force" => Force,
+                "force_normal" => ForceNormal,
+                "force_tangential" => ForceTangential,
+                "torque" => Torque,
+                "torque_normal" => TorqueNormal,
+                "torque_tangential" => TorqueTangential,
+                "history" => History,
+                "contactArea" => ContactArea,
+                "delta" => Delta,
+                "contactPoint" => ContactPoint,
+                "verbose" => continue,
+                w @ ("heatFlux" | "ms_id") => return Err(format!("compute pair/gran/local '{w}' is not supported (no heat conduction or multisphere in the mini-solver)")),
+                "extraSurfDistance" => return Err("compute pair/gran/local: this keyword is deprecated; neighbor->contactDistanceFactor is now used directly".into()),
+                other => return Err(format!("compute pair/gran/local: illegal/unrecognized keyword '{other}'")),
+            });
+        }
+        if args.iter().all(|a| a == "verbose") {
+            fields = vec![Pos, Vel, Id, Force, Torque, History, ContactArea];
+        }
+        fields.sort();
+        fields.dedup();
+        Ok(PairGranLocal { id: id.to_string(), groupbit, fields })
+    }
+
+    /// The columns of the pairs `pairs` (by column, each one value per row), `history` values
+    /// per pair.
+    pub fn columns(&self, scene: &Scene, pairs: &[crate::step::local::PairRecord], history: usize) -> Vec<Vec<f64>> {
+        use eepa_law::vector::{dot, norm, sub};
+        use LocalField::*;
+        let p = &scene.particles;
+        let rows: Vec<&crate::step::local::PairRecord> = pairs.iter().filter(|r| p.mask[r.i] & self.groupbit != 0 && p.mask[r.j] & self.groupbit != 0).collect();
+        let mut cols: Vec<Vec<f64>> = Vec::new();
+        let mut push = |values: &mut dyn FnMut(&crate::step::local::PairRecord) -> Vec<f64>, width: usize| {
+            let start = cols.len();
+            cols.extend((0..width).map(|_| Vec::with_capacity(rows.len())));
+            for r in &rows {
+                for (k, v) in values(r).into_iter().enumerate() {
+                    cols[start + k].push(v);
+                }
+            }
+        };
+        // The unit normal from i to j and a vector's parts along it and across it.
+        let unit = |r: &crate::step::local::PairRecord| {
+            let d = sub(p.x[r.j], p.x[r.i]);
+            let inv = 1. / norm(d);
+            [d[0] * inv, d[1] * inv, d[2] * inv]
+        };
+        let along = |v: Vec3, n: Vec3| {
+            let m = dot(v, n);
+            [n[0] * m, n[1] * m, n[2] * m]
+        };
+        for field in &self.fields {
+            match field {
+                Pos => push(&mut |r| [p.x[r.i], p.x[r.j]].concat(), 6),
+                Vel => push(&mut |r| [p.v[r.i], p.v[r.j]].concat(), 6),
+                Id => push(&mut |r| vec![p.id[r.i] as f64, p.id[r.j] as f64, 0.0], 3),
+                Force => push(&mut |r| r.force.to_vec(), 3),
+                ForceNormal => push(&mut |r| along(r.force, unit(r)).to_vec(), 3),
+                ForceTangential => push(&mut |r| sub(r.force, along(r.force, unit(r))).to_vec(), 3),
+                Torque => push(&mut |r| r.torque.to_vec(), 3),
+                TorqueNormal => push(&mut |r| along(r.torque, unit(r)).to_vec(), 3),
+                TorqueTangential => push(&mut |r| sub(r.torque, along(r.torque, unit(r))).to_vec(), 3),
+                History => push(&mut |r| r.history.clone(), history),
+                ContactArea => push(
+                    &mut |r| {
+                        let (ri, rj) = (p.radius[r.i], p.radius[r.j]);
+                        let d = sub(p.x[r.i], p.x[r.j]);
+                        let rsq = dot(d, d);
+                        let dist = rsq.sqrt();
+                        vec![-std::f64::consts::PI / 4. * ((dist - ri - rj) * (dist + ri - rj) * (dist - ri + rj) * (dist + ri + rj)) / rsq]
+                    },
+                    1,
+                ),
+                Delta => push(&mut |r| vec![p.radius[r.i] + p.radius[r.j] - norm(sub(p.x[r.i], p.x[r.j]))], 1),
+                ContactPoint => push(
+                    &mut |r| {
+                        let (ri, rj) = (p.radius[r.i], p.radius[r.j]);
+                        (0..3).map(|d| (p.x[r.i][d] * rj + p.x[r.j][d] * ri) / (ri + rj)).collect()
+                    },
+                    3,
+                ),
+            }
+        }
+        cols
+    }
+}
+
+impl Compute for PairGranLocal {
+    fn id(&self) -> &str {
+        &self.id
+    }
+    fn style(&self) -> &str {
+        "pair/gran/local"
+    }
+    fn as_pair_local(&self) -> Option<&PairGranLocal> {
+        Some(self)
     }
 }

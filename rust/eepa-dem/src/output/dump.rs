@@ -20,8 +20,10 @@ pub enum Column {
     Attr(Attribute),
     /// ix, iy, iz: image flags, always 0 without periodic boundaries.
     Image,
-    /// A per-atom compute `c_ID` or `c_ID[k]`.
+    /// A per-atom compute `c_ID` or `c_ID[k]` (a local one in `dump local`).
     Compute(String, Option<usize>),
+    /// `index` of `dump local`: the row number, from 1.
+    Index,
 }
 
 impl Column {
@@ -49,7 +51,7 @@ impl Column {
     }
 
     fn is_int(&self) -> bool {
-        matches!(self, Column::Attr(Attribute::Id) | Column::Attr(Attribute::Type) | Column::Image)
+        matches!(self, Column::Attr(Attribute::Id) | Column::Attr(Attribute::Type) | Column::Image | Column::Index)
     }
 }
 
@@ -64,6 +66,8 @@ pub enum DumpStyle {
     /// data file per snapshot, with per-triangle `stress` (normal and shear stress) and/or
     /// `wear`.
     MeshVtk { stress: bool, wear: bool },
+    /// `local`: one line per row of local computes (`c_ID[k]`, `index`), LAMMPS' dump local.
+    Local,
 }
 
 pub struct DumpCustom {
@@ -105,7 +109,9 @@ impl DumpCustom {
             }
             "mesh/stl" => DumpStyle::MeshStl,
             "mesh/gran/VTK" | "mesh/vtk" => DumpStyle::MeshVtk { stress: false, wear: false },
-            other => return Err(format!("dump style '{other}' is not supported (custom, custom/vtk, mesh/stl, mesh/gran/VTK)")),
+            "local" => DumpStyle::Local,
+            "local/gran/vtk" => return Err("dump style 'local/gran/vtk' is not supported; 'dump local' writes the same pairs as text".into()),
+            other => return Err(format!("dump style '{other}' is not supported (custom, custom/vtk, local, mesh/stl, mesh/gran/VTK)")),
         };
         let every = crate::scene::parse::positive(&args[3], "dump interval")? as u64;
         if let DumpStyle::MeshVtk { .. } = style {
@@ -152,9 +158,19 @@ impl DumpCustom {
             }
             return Ok(DumpCustom::of_meshes(&args[0], groupbit, style, every, path, meshes));
         }
-        let columns = args[5..].iter().map(|c| Column::parse(c)).collect::<Result<Vec<_>, _>>()?;
+        let columns = match style {
+            DumpStyle::Local => args[5..]
+                .iter()
+                .map(|c| match Column::parse(c) {
+                    Ok(col @ Column::Compute(..)) => Ok(col),
+                    _ if c == "index" => Ok(Column::Index),
+                    _ => Err(format!("dump local column '{c}' is not supported (c_ID[k] of a local compute, index)")),
+                })
+                .collect::<Result<Vec<_>, _>>()?,
+            _ => args[5..].iter().map(|c| Column::parse(c)).collect::<Result<Vec<_>, _>>()?,
+        };
         let file = match style {
-            DumpStyle::Custom => {
+            DumpStyle::Custom | DumpStyle::Local => {
                 if path.contains('*') {
                     return Err("dump custom with '*' in the file name (one file per step) is not supported; use custom/vtk for that".into());
                 }
@@ -263,6 +279,22 @@ impl DumpCustom {
         if self.style == DumpStyle::MeshStl {
             return self.write_stl(scene, step);
         }
+        if self.style == DumpStyle::Local {
+            let n = computed.first().map_or(0, |c| c.len());
+            let mut next_compute = 0;
+            let mut table = Vec::with_capacity(self.columns.len());
+            for c in &self.columns {
+                table.push(match c {
+                    Column::Index => (1..=n).map(|k| k as f64).collect(),
+                    _ => {
+                        let values = computed.get(next_compute).ok_or("dump: internal error: missing compute column")?.clone();
+                        next_compute += 1;
+                        values
+                    }
+                });
+            }
+            return self.write_text(scene, step, &table, "ENTRIES");
+        }
         if let DumpStyle::MeshVtk { stress, wear } = self.style {
             return self.write_mesh_vtk(scene, step, stress, wear);
         }
@@ -278,6 +310,7 @@ impl DumpCustom {
             table.push(match c {
                 Column::Attr(a) => members.iter().map(|&i| a.value(scene, i)).collect(),
                 Column::Image => vec![0.0; members.len()],
+                Column::Index => (1..=members.len()).map(|k| k as f64).collect(),
                 Column::Compute(..) => {
                     let values = computed.get(next_compute).ok_or("dump: internal error: missing compute column")?;
                     next_compute += 1;
@@ -286,9 +319,9 @@ impl DumpCustom {
             });
         }
         match self.style {
-            DumpStyle::Custom => self.write_text(scene, step, &table),
+            DumpStyle::Custom => self.write_text(scene, step, &table, "ATOMS"),
             DumpStyle::Vtk { xml } => self.write_vtk(scene, step, &table, xml),
-            DumpStyle::MeshStl | DumpStyle::MeshVtk { .. } => Ok(()),
+            DumpStyle::MeshStl | DumpStyle::MeshVtk { .. } | DumpStyle::Local => Ok(()),
         }
     }
 
@@ -354,10 +387,11 @@ impl DumpCustom {
         write_whole(&self.path.replacen('*', &step.to_string(), 1), &text)
     }
 
-    fn write_text(&mut self, scene: &Scene, step: u64, table: &[Vec<f64>]) -> Result<(), String> {
+    /// LAMMPS' text dump of `table` (by column), `label` ATOMS or ENTRIES.
+    fn write_text(&mut self, scene: &Scene, step: u64, table: &[Vec<f64>], label: &str) -> Result<(), String> {
         let n = table.first().map_or(0, |c| c.len());
         let mut text = String::new();
-        text.push_str(&format!("ITEM: TIMESTEP\n{step}\nITEM: NUMBER OF ATOMS\n{n}\n"));
+        text.push_str(&format!("ITEM: TIMESTEP\n{step}\nITEM: NUMBER OF {label}\n{n}\n"));
         let (lo, hi, b) = match &scene.domain {
             Some(d) => (d.lo, d.hi, d.boundary),
             None => ([0.0; 3], [0.0; 3], [[Boundary::Fixed; 2]; 3]),
@@ -375,7 +409,7 @@ impl DumpCustom {
         for d in 0..3 {
             text.push_str(&format!("{} {}\n", eepa_deck::format_g(lo[d], 6), eepa_deck::format_g(hi[d], 6)));
         }
-        text.push_str("ITEM: ATOMS ");
+        text.push_str(&format!("ITEM: {label} "));
         for name in &self.names {
             text.push_str(name);
             text.push(' ');

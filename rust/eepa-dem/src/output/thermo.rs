@@ -25,6 +25,8 @@ pub struct Thermo {
     pub format_float: Option<String>,
     pub format_int: Option<String>,
     pub format_column: Vec<(usize, String)>,
+    /// A `thermo_modify` changed the settings since the last `thermo_style`.
+    pub modified: bool,
 }
 
 impl Default for Thermo {
@@ -37,20 +39,53 @@ impl Default for Thermo {
             format_float: None,
             format_int: None,
             format_column: Vec::new(),
+            modified: false,
         }
     }
 }
 
+/// LIGGGHTS 3.8's thermo keywords that eepa-dem gives (Thermo::parse_fields), besides c_,
+/// f_ and v_ references.
+pub const KEYWORDS: &[&str] = &[
+    "step", "elapsed", "elaplong", "dt", "time", "cpu", "part", "atoms", "ke", "erotate", "vol", "density", "lx", "ly", "lz", "xlo",
+    "xhi", "ylo", "yhi", "zlo", "zhi", "xy", "xz", "yz", "fmax", "fnorm",
+];
+
+/// LAMMPS keywords LIGGGHTS 3.8 refuses ("Invalid keyword in thermo_style custom command").
+const NOT_IN_LIGGGHTS: &[&str] = &["pe", "press", "temp", "etotal", "evdwl", "ecoul", "epair", "ebond", "emol", "enthalpy", "pxx", "pyy", "pzz"];
+
+fn known_keyword(k: &str) -> bool {
+    KEYWORDS.contains(&k) || ["c_", "f_", "v_"].iter().any(|p| k.len() > 2 && k.starts_with(p))
+}
+
 /// Keywords that are integers.
 pub fn is_int_keyword(k: &str) -> bool {
-    matches!(k, "step" | "atoms" | "elapsed" | "elaplong")
+    matches!(k, "step" | "atoms" | "elapsed" | "elaplong" | "part")
 }
 
 impl Thermo {
-    /// `thermo_style custom k1 k2 ...` (only `custom` is supported).
-    pub fn set_style(&mut self, args: &[String]) -> Result<(), String> {
+    /// `thermo_style custom k1 k2 ...` or `one`. As in LIGGGHTS (Output::create_thermo makes
+    /// a new Thermo), the `thermo_modify` settings go back to their defaults; `Ok(true)` when
+    /// some had been set, which LIGGGHTS warns about. `thermo N` stays, and so does `lost
+    /// ignore`: LIGGGHTS' new Thermo ignores lost atoms by default, where eepa-dem's stops.
+    pub fn set_style(&mut self, args: &[String]) -> Result<bool, String> {
+        let mut fresh = Thermo { every: self.every, lost_ignore: self.lost_ignore, ..Thermo::default() };
+        fresh.set_keywords(args)?;
+        let modified = self.modified;
+        *self = fresh;
+        Ok(modified)
+    }
+
+    fn set_keywords(&mut self, args: &[String]) -> Result<(), String> {
         match args.first().map(|s| s.as_str()) {
             Some("custom") if args.len() > 1 => {
+                if let Some(k) = args[1..].iter().find(|k| !known_keyword(k)) {
+                    return Err(if NOT_IN_LIGGGHTS.contains(&k.as_str()) {
+                        format!("Invalid keyword in thermo_style custom command: '{k}' (LIGGGHTS 3.8 has no {}: its granular pair styles tally no energy or virial)", NOT_IN_LIGGGHTS.join(", "))
+                    } else {
+                        format!("Invalid keyword in thermo_style custom command: '{k}' (eepa-dem knows {}, c_ID, f_ID and v_NAME)", KEYWORDS.join(", "))
+                    });
+                }
                 self.keywords = args[1..].to_vec();
                 Ok(())
             }
@@ -66,6 +101,7 @@ impl Thermo {
 
     /// `thermo_modify key value ...`.
     pub fn modify(&mut self, args: &[String]) -> Result<(), String> {
+        self.modified = true;
         let mut i = 0;
         while i < args.len() {
             let value = |k: usize| args.get(i + k).map(|s| s.as_str()).ok_or_else(|| format!("thermo_modify {} needs a value", args[i]));
@@ -146,7 +182,8 @@ fn column_name(k: &str) -> String {
         "dt" => "Dt".into(),
         "cpu" => "CPU".into(),
         "vol" => "Volume".into(),
-        "lx" | "ly" | "lz" | "xlo" | "xhi" | "ylo" | "yhi" | "zlo" | "zhi" => {
+        "erotate" => "RotEng".into(),
+        "lx" | "ly" | "lz" | "xlo" | "xhi" | "ylo" | "yhi" | "zlo" | "zhi" | "xy" | "xz" | "yz" | "elapsed" | "elaplong" | "density" | "fmax" | "fnorm" | "part" => {
             let mut c = k.chars();
             c.next().map(|f| f.to_ascii_uppercase().to_string() + c.as_str()).unwrap_or_default()
         }

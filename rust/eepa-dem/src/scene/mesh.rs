@@ -205,6 +205,13 @@ pub struct Mesh {
     /// The mesh's own random stream (MultiNodeMesh::random_, seeded 179424799 for every
     /// mesh), from which an insertion face draws its random points.
     pub random: RanPark,
+    /// The cosine below which two faces or edges count as not parallel (SurfaceMesh's
+    /// curvature_: 1 − 1e-5, or cos of the `curvature` option's angle).
+    pub curvature: f64,
+    /// `curvature_tolerant yes`: a corner sharper than the curvature is a warning, not an error.
+    pub curvature_tolerant: bool,
+    /// The first run's set-up has checked the corners (SurfaceMesh::qualityCheck runs once).
+    pub checked: bool,
 }
 
 impl Mesh {
@@ -276,6 +283,9 @@ impl Mesh {
             surface_velocity: None,
             node_velocity: None,
             random: RanPark::new(MESH_SEED),
+            curvature: CURVATURE,
+            curvature_tolerant: false,
+            checked: false,
         };
         mesh.accumulate_areas();
         Ok(mesh)
@@ -410,7 +420,7 @@ impl Mesh {
     }
 
     fn coplanar(&self, a: usize, b: usize) -> bool {
-        dot(self.tris[a].normal, self.tris[b].normal).abs() >= CURVATURE
+        dot(self.tris[a].normal, self.tris[b].normal).abs() >= self.curvature
     }
 
     /// Build the topology: neighbours, active edges and corners (surface_mesh_I.h).
@@ -489,7 +499,7 @@ impl Mesh {
         let mut colinear = false;
         for a in 0..edges.len() {
             for b in a + 1..edges.len() {
-                if dot(edges[a], edges[b]).abs() > CURVATURE && !self.nodes_equal(ends[a], ends[b]) {
+                if dot(edges[a], edges[b]).abs() > self.curvature && !self.nodes_equal(ends[a], ends[b]) {
                     colinear = true;
                 }
             }
@@ -535,7 +545,7 @@ impl Mesh {
         if !neighbours && !shares_node {
             return false;
         }
-        dot(self.tris[a].normal, self.tris[b].normal).abs() > CURVATURE
+        dot(self.tris[a].normal, self.tris[b].normal).abs() > self.curvature
     }
 
     /// LIGGGHTS' `resolveTriSphereNeighbuild`: whether a sphere may touch triangle `t` before
@@ -713,10 +723,46 @@ impl Mesh {
         );
     }
 
+    /// The first corner sharper than the curvature (SurfaceMesh::qualityCheck: the cosine of
+    /// its angle, −e_k · e_(k+2), above `curvature`): the triangle's STL line and the angle's
+    /// cosine.
+    pub fn sharp_corner(&self) -> Option<(usize, f64)> {
+        self.tris.iter().find_map(|t| {
+            (0..3).map(|k| -dot(t.edge_vec[k], t.edge_vec[(k + 2) % 3])).find(|&c| c > self.curvature).map(|c| (t.line, c))
+        })
+    }
+
+    /// `surface_ang_vel origin O axis A omega W` (FixMeshSurface::setAngVel): every node moves
+    /// with the part in its triangle's plane of −ω (node − O) × â, scaled back to that
+    /// vector's length; the nodes stay.
+    pub fn set_surface_spin(&mut self, origin: Vec3, axis: Vec3, omega: f64) {
+        let unit = div(axis, mag(axis));
+        self.node_velocity = Some(
+            self.tris
+                .iter()
+                .map(|t| {
+                    t.node.map(|n| {
+                        let tang = cross(sub(n, origin), unit);
+                        let u = [-omega * tang[0], -omega * tang[1], -omega * tang[2]];
+                        let scp = dot(u, t.normal);
+                        let v = [u[0] - t.normal[0] * scp, u[1] - t.normal[1] * scp, u[2] - t.normal[2] * scp];
+                        let speed = mag(u);
+                        if mag(v) > 0. {
+                            let v = div(v, mag(v));
+                            [speed * v[0], speed * v[1], speed * v[2]]
+                        } else {
+                            v
+                        }
+                    })
+                })
+                .collect(),
+        );
+    }
+
     /// Whether every triangle lies in the plane of its neighbours (SurfaceMesh::isPlanar, the
     /// test an insertion face must pass).
     pub fn is_planar(&self) -> bool {
-        self.tris.iter().all(|t| t.neighbours.iter().all(|&j| dot(t.normal, self.tris[j].normal).abs() > CURVATURE))
+        self.tris.iter().all(|t| t.neighbours.iter().all(|&j| dot(t.normal, self.tris[j].normal).abs() > self.curvature))
     }
 
     /// A random point on the mesh (TriMesh::generateRandomOwnedGhost): a triangle by area

@@ -41,6 +41,8 @@ pub enum DeckRequest {
     Value(String),
     /// Variable `NAME`: per atom if it is atom-style, one number if it is equal-style.
     PerAtom(String),
+    /// The whole global vector of `c_ID` or `f_ID`.
+    Vector(String),
 }
 
 /// The engine's answer to a [`DeckRequest`], in the same order.
@@ -50,6 +52,8 @@ pub enum DeckAnswer {
     Number(f64),
     /// One value per particle, by particle index.
     PerAtom(Vec<f64>),
+    /// A global vector's elements, in order.
+    Vector(Vec<f64>),
 }
 
 /// A fix's part in the implicit rolling friction ([`Fix::rolling_implicit`]).
@@ -150,6 +154,14 @@ pub trait Fix: Any {
         Err(format!("fix {} ({}) has no global scalar", self.id(), self.style()))
     }
     /// `f_ID[i]`, 1-based.
+    /// Length of the global vector (LIGGGHTS' size_vector); 0 without one.
+    fn vector_len(&self, _scene: &Scene) -> usize {
+        0
+    }
+    /// `f_ID[i][j]`, 1-based: the global array.
+    fn array(&self, _row: usize, _column: usize, _scene: &Scene) -> Result<f64, String> {
+        Err(format!("fix {} ({}) has no global array", self.id(), self.style()))
+    }
     fn vector(&self, _index: usize, _scene: &Scene) -> Result<f64, String> {
         Err(format!("fix {} ({}) has no global vector", self.id(), self.style()))
     }

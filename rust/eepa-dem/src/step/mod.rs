@@ -21,6 +21,7 @@ pub mod fix;
 pub mod fixes;
 pub mod force;
 pub mod integrate;
+pub mod local;
 pub mod neighbour;
 pub mod stability;
 pub mod timestep;
@@ -112,6 +113,10 @@ pub struct StepState {
     pub radii_vary: bool,
     /// This run has warned that grown spheres have pairs the neighbour search misses.
     pub warned_unsearched: bool,
+    /// `-unstable warn`: the stability detector warns (once per run) instead of stopping.
+    pub unstable_warn: bool,
+    /// This run has warned that it is unstable.
+    pub warned_unstable: bool,
 }
 
 /// The parts of the engine a step works on, lent for one call.
@@ -428,6 +433,7 @@ pub fn setup_lists(w: &mut World) -> Result<(), String> {
         ));
     }
     w.state.warned_unsearched = false;
+    w.state.warned_unstable = false;
     // Atom::setup: the sort bins follow the box and the cutoff of this run.
     w.state.sort_bins = None;
     rebuild(w, Sort::Setup)
@@ -565,5 +571,14 @@ pub fn check(w: &mut World) -> Result<(), String> {
         dt: w.settings.dt,
         step: w.step,
     };
-    stability::check(&view, &mut w.state.stability, w.state.run_started)
+    match stability::check(&view, &mut w.state.stability, w.state.run_started) {
+        Err(e) if w.state.unstable_warn => {
+            if !w.state.warned_unstable {
+                w.state.warned_unstable = true;
+                w.out.warning(&format!("{e}; the run carries on (-unstable warn), as LIGGGHTS would, and warns no more this run"));
+            }
+            Ok(())
+        }
+        other => other,
+    }
 }

@@ -1,9 +1,15 @@
 //! `fix ID group ave/time Nevery Nrepeat Nfreq value1 value2 ... [keyword value ...]`
-//! (fix_ave_time.cpp, mode scalar): the values (`c_ID`, `c_ID[i]`, `f_ID`, `f_ID[i]`,
-//! `v_NAME`) are sampled every Nevery steps, Nrepeat times, ending on multiples of Nfreq; each
-//! window's mean is the fix's global scalar (one value) or vector (several), combined over
-//! windows by `ave one|running|window M`. Until the first window is complete the fix reads 0.
-//! A run's set-up samples too, if it falls on a sampling step (FixAveTime::setup).
+//! (fix_ave_time.cpp): the values are sampled every Nevery steps, Nrepeat times, ending on
+//! multiples of Nfreq; each window's mean is combined over windows by
+//! `ave one|running|window M`. Until the first window is complete the fix reads 0. A run's
+//! set-up samples too, if it falls on a sampling step (FixAveTime::setup).
+//!
+//! - `mode scalar` (the default): the values are numbers (`c_ID`, `c_ID[i]`, `f_ID`, `f_ID[i]`,
+//!   `v_NAME`); the fix's global scalar (one value) or vector (several).
+//! - `mode vector`: the values are whole global vectors of one length (`c_ID`, `f_ID`), averaged
+//!   element by element; the fix's global vector (one value: with `ave running|window` the
+//!   total undivided, as LIGGGHTS gives it) or array `f_ID[row][value]` (several), and a file
+//!   block per output, `step rows` then `row v1 v2 ...`.
 
 use std::any::Any;
 use std::fs::File;
@@ -22,6 +28,8 @@ enum Ave {
 
 pub struct FixAveTime {
     pub id: String,
+    /// `mode vector`: rows per value; 0 in mode scalar.
+    nrows: usize,
     nevery: u64,
     nrepeat: u64,
     nfreq: u64,
@@ -32,7 +40,7 @@ pub struct FixAveTime {
     /// Next sampling step.
     nvalid: u64,
     irepeat: u64,
-    /// Sum over the current window.
+    /// Sum over the current window; in mode vector row by row (`[row * nvalues + value]`).
     sum: Vec<f64>,
     /// Sum over the combined windows, and how many (LIGGGHTS' vector_total, norm).
     total: Vec<f64>,
@@ -47,7 +55,8 @@ pub struct FixAveTime {
 impl FixAveTime {
     /// Parse the arguments after `ave/time` at step `step`; `check` tells whether an input
     /// exists and has the right kind (an error message otherwise).
-    pub fn parse(id: &str, args: &[String], step: u64, check: &dyn Fn(&str) -> Result<(), String>) -> Result<FixAveTime, String> {
+    /// `length` gives the global vector length of a `c_`/`f_` value (mode vector).
+    pub fn parse(id: &str, args: &[String], step: u64, check: &dyn Fn(&str) -> Result<(), String>, length: &dyn Fn(&str) -> Result<usize, String>) -> Result<FixAveTime, String> {
         if args.len() < 4 {
             return Err("expected 'fix ID group ave/time Nevery Nrepeat Nfreq value ...'".into());
         }
@@ -79,9 +88,10 @@ impl FixAveTime {
             return Err("fix ave/time needs at least one c_, f_ or v_ value".into());
         }
         let mut ave = Ave::One;
+        let mut vector_mode = false;
         let mut startstep = 0;
         let mut path = None;
-        let (mut title1, mut title2) = (None, None);
+        let (mut title1, mut title2, mut title3) = (None, None, None);
         while i < args.len() {
             let value = expect_keyword_value(args, i)?;
             match args[i].as_str() {
@@ -106,32 +116,58 @@ impl FixAveTime {
                 }
                 "file" => path = Some(value.to_string()),
                 "mode" => {
-                    if value != "scalar" {
-                        return Err(format!("fix ave/time mode '{value}' is not supported (scalar)"));
-                    }
+                    vector_mode = match value {
+                        "scalar" => false,
+                        "vector" => true,
+                        other => return Err(format!("fix ave/time mode '{other}' is not one of scalar, vector")),
+                    };
                 }
                 "title1" => title1 = Some(value.to_string()),
                 "title2" => title2 = Some(value.to_string()),
-                other => return Err(format!("fix ave/time keyword '{other}' is not supported (ave, start, file, mode, title1, title2)")),
+                "title3" => title3 = Some(value.to_string()),
+                other => return Err(format!("fix ave/time keyword '{other}' is not supported (ave, start, file, mode, title1, title2, title3)")),
             }
             i += 2;
+        }
+        let mut nrows = 0;
+        if vector_mode {
+            for v in &values {
+                if v.starts_with("v_") {
+                    return Err(format!("fix ave/time mode vector: '{v}' is a variable; mode vector takes c_ID and f_ID of global vectors"));
+                }
+                if v.contains('[') {
+                    return Err(format!("fix ave/time mode vector: '{v}' is a column of a global array, which no compute or fix here has; give c_ID or f_ID"));
+                }
+                let n = length(v)?;
+                if n == 0 {
+                    return Err(format!("Fix ave/time {} {} does not calculate a vector", if v.starts_with("c_") { "compute" } else { "fix" }, &v[2..]));
+                }
+                if nrows != 0 && n != nrows {
+                    return Err(format!("Fix ave/time columns are inconsistent lengths ({v} has {n} values, the first {nrows})"));
+                }
+                nrows = n;
+            }
         }
         let file = match path {
             Some(path) => {
                 let mut f = File::create(&path).map_err(|e| format!("Cannot open fix ave/time file {path}: {e}"))?;
-                let head = format!(
+                let mut head = format!(
                     "{}\n{}\n",
                     title1.unwrap_or_else(|| format!("# Time-averaged data for fix {id}")),
-                    title2.unwrap_or_else(|| format!("# TimeStep {}", values.join(" ")))
+                    title2.unwrap_or_else(|| if vector_mode { "# TimeStep Number-of-rows".to_string() } else { format!("# TimeStep {}", values.join(" ")) })
                 );
+                if vector_mode {
+                    head.push_str(&format!("{}\n", title3.unwrap_or_else(|| format!("# Row {}", values.join(" ")))));
+                }
                 f.write_all(head.as_bytes()).and_then(|_| f.flush()).map_err(|e| format!("fix ave/time: cannot write {path}: {e}"))?;
                 Some((path, f))
             }
             None => None,
         };
-        let nv = values.len();
+        let nv = values.len() * nrows.max(1);
         let mut f = FixAveTime {
             id: id.to_string(),
+            nrows,
             nevery,
             nrepeat,
             nfreq,
@@ -203,17 +239,26 @@ impl Fix for FixAveTime {
         if step != self.nvalid {
             return Vec::new();
         }
-        self.values.iter().map(|v| DeckRequest::Value(v.clone())).collect()
+        self.values.iter().map(|v| if self.nrows > 0 { DeckRequest::Vector(v.clone()) } else { DeckRequest::Value(v.clone()) }).collect()
     }
     fn deck_answers(&mut self, step: u64, answers: Vec<DeckAnswer>, _ctx: &mut FixContext) -> Result<(), String> {
         if self.irepeat == 0 {
             self.sum.iter_mut().for_each(|s| *s = 0.0);
         }
-        for (k, a) in answers.into_iter().enumerate() {
-            let DeckAnswer::Number(x) = a else {
-                return Err(format!("fix {}: internal error: a value is not a number", self.id));
-            };
-            self.sum[k] += x;
+        let nvalues = self.values.len();
+        for (j, a) in answers.into_iter().enumerate() {
+            match a {
+                DeckAnswer::Number(x) if self.nrows == 0 => self.sum[j] += x,
+                DeckAnswer::Vector(column) if column.len() == self.nrows => {
+                    for (i, x) in column.into_iter().enumerate() {
+                        self.sum[i * nvalues + j] += x;
+                    }
+                }
+                DeckAnswer::Vector(column) => {
+                    return Err(format!("fix {}: {} now has {} values, not the {} rows it had (Fix ave/time columns are inconsistent lengths)", self.id, self.values[j], column.len(), self.nrows))
+                }
+                _ => return Err(format!("fix {}: internal error: a value is not a number", self.id)),
+            }
         }
         self.irepeat += 1;
         if self.irepeat < self.nrepeat {
@@ -255,24 +300,68 @@ impl Fix for FixAveTime {
             }
         }
         if let Some((path, file)) = self.file.as_mut() {
+            let norm = self.norm as f64;
+            let g = |v: f64| eepa_deck::format_g(if self.norm > 0 { v / norm } else { 0.0 }, 6);
             let mut line = step.to_string();
-            for k in 0..self.total.len() {
-                let v = if self.norm > 0 { self.total[k] / self.norm as f64 } else { 0.0 };
-                line.push(' ');
-                line.push_str(&eepa_deck::format_g(v, 6));
+            if self.nrows == 0 {
+                for k in 0..self.total.len() {
+                    line.push(' ');
+                    line.push_str(&g(self.total[k]));
+                }
+            } else {
+                line.push_str(&format!(" {}", self.nrows));
+                for i in 0..self.nrows {
+                    line.push_str(&format!("\n{}", i + 1));
+                    for j in 0..nvalues {
+                        line.push(' ');
+                        line.push_str(&g(self.total[i * nvalues + j]));
+                    }
+                }
             }
             line.push('\n');
             file.write_all(line.as_bytes()).and_then(|_| file.flush()).map_err(|e| format!("fix ave/time: cannot write {path}: {e}"))?;
         }
         Ok(())
     }
+    fn vector_len(&self, _scene: &Scene) -> usize {
+        match (self.nrows, self.values.len()) {
+            (0, 1) => 0,
+            (0, n) => n,
+            (rows, 1) => rows,
+            _ => 0,
+        }
+    }
+    fn array(&self, row: usize, column: usize, _scene: &Scene) -> Result<f64, String> {
+        let nvalues = self.values.len();
+        if self.nrows == 0 || nvalues == 1 {
+            return Err(format!("fix {} has no global array (mode vector with several values has)", self.id));
+        }
+        if row == 0 || row > self.nrows || column == 0 || column > nvalues {
+            return Err(format!("fix {} has a global array of {} rows and {nvalues} columns, [{row}][{column}] is out of range", self.id, self.nrows));
+        }
+        Ok(self.value((row - 1) * nvalues + column - 1))
+    }
     fn scalar(&self, _scene: &Scene) -> Result<f64, String> {
+        if self.nrows > 0 {
+            return Err(format!("fix {} (mode vector) has no global scalar", self.id));
+        }
         if self.values.len() != 1 {
             return Err(format!("fix {} averages {} values: it has a global vector (f_{}[i]), no scalar", self.id, self.values.len(), self.id));
         }
         Ok(self.value(0))
     }
     fn vector(&self, index: usize, _scene: &Scene) -> Result<f64, String> {
+        if self.nrows > 0 {
+            if self.values.len() > 1 {
+                return Err(format!("fix {} (mode vector) averages {} vectors: it has a global array, f_{}[row][value]", self.id, self.values.len(), self.id));
+            }
+            if index == 0 || index > self.nrows {
+                return Err(format!("fix {} has a global vector of {} values, index {index} is out of range", self.id, self.nrows));
+            }
+            // LIGGGHTS' FixAveTime::compute_vector returns this vector's running or window
+            // total undivided (array_total[i][0]), unlike its file and its array.
+            return Ok(if self.norm > 0 { self.total[index - 1] } else { 0.0 });
+        }
         if self.values.len() == 1 {
             return Err(format!("fix {} averages one value: it has a global scalar (f_{}), no vector", self.id, self.id));
         }

@@ -188,6 +188,9 @@ impl Fix for CheckTimestep {
         }
         Ok(())
     }
+    fn vector_len(&self, _scene: &Scene) -> usize {
+        3
+    }
     fn vector(&self, index: usize, _scene: &Scene) -> Result<f64, String> {
         match index {
             1..=3 => Ok(self.fractions[index - 1]),

@@ -1052,7 +1052,9 @@ impl Fix for Insert {
             // LIGGGHTS' new fix does at its first set-up.
             let k = ctx.scene.mesh_index(&stream.face_id).ok_or_else(|| format!("fix {}: the insertion face's mesh fix '{}' is gone", self.id, stream.face_id))?;
             let r = self.dist.max_radius;
-            stream.set_up(&ctx.scene.meshes[k], self.velocity, self.insert_every, self.overlap_check, self.all_in, r, r, ctx.dt)?;
+            let every = stream.set_up(&ctx.scene.meshes[k], self.velocity, self.insert_every, self.overlap_check, self.all_in, r, r, ctx.dt)?;
+            // The interval too (insert_every from extrude_length is not in the restart file).
+            self.insert_every = Some(every);
         }
         Ok(())
     }

@@ -22,6 +22,39 @@ pub struct MeshSurface {
     pub servo: Option<super::servo::Servo>,
     /// The servo's target variable, evaluated for this step's `final_integrate`.
     pub servo_target: Option<f64>,
+    /// `surface_vel` or `surface_ang_vel`, when a variable sets it anew at every step.
+    pub surface: Option<SurfaceMotion>,
+}
+
+/// A conveyor's surface velocity or a roller's surface rotation (the nodes stay), with the
+/// variables that set it before every step's forces (FixMeshSurface::pre_force: setVel,
+/// setAngVel). Until the first step the variables' parts are 0, as LIGGGHTS evaluates them
+/// only from then on.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SurfaceMotion {
+    Vel { value: Vec3, vars: [Option<String>; 3] },
+    Spin { origin: Vec3, axis: Vec3, omega: f64, var: Option<String> },
+}
+
+impl SurfaceMotion {
+    pub fn has_variables(&self) -> bool {
+        !self.variables().is_empty()
+    }
+
+    fn variables(&self) -> Vec<&String> {
+        match self {
+            SurfaceMotion::Vel { vars, .. } => vars.iter().flatten().collect(),
+            SurfaceMotion::Spin { var, .. } => var.iter().collect(),
+        }
+    }
+
+    /// Set the mesh's node velocities from the current values.
+    pub fn apply(&self, mesh: &mut Mesh) {
+        match self {
+            SurfaceMotion::Vel { value, .. } => mesh.set_surface_velocity(*value),
+            SurfaceMotion::Spin { origin, axis, omega, .. } => mesh.set_surface_spin(*origin, *axis, *omega),
+        }
+    }
 }
 
 impl MeshSurface {
@@ -47,6 +80,21 @@ impl Fix for MeshSurface {
     fn init(&mut self, ctx: &mut FixContext) -> Result<(), String> {
         let Some(k) = ctx.scene.mesh_index(&self.id) else { return Ok(()) };
         ctx.scene.meshes[k].refresh_surface();
+        // SurfaceMesh::qualityCheck, at the first run's set-up.
+        if let Some((line, cos)) = ctx.scene.meshes[k].sharp_corner().filter(|_| !ctx.scene.meshes[k].checked) {
+            let mesh = &mut ctx.scene.meshes[k];
+            let message = format!(
+                "Mesh {}: The minimum angle of the mesh element at line {line} ({:.3}°) is lower than the specified curvature ({:.6}°). Increase mesh quality or decrease curvature",
+                self.id,
+                cos.acos().to_degrees(),
+                mesh.curvature.acos() * 180. / std::f64::consts::PI
+            );
+            if !mesh.curvature_tolerant {
+                return Err(format!("{message}; or set 'curvature_tolerant yes' (LIGGGHTS: Fix mesh: Bad mesh, cannot continue)"));
+            }
+            ctx.out.warning(&message);
+        }
+        ctx.scene.meshes[k].checked = true;
         if let Some(servo) = self.servo.as_mut() {
             servo.setup(&mut ctx.scene.meshes[k], ctx.dt, ctx.skin).map_err(|e| format!("fix {} mesh/surface/stress/servo: {e}", self.id))?;
         }
@@ -92,13 +140,38 @@ impl Fix for MeshSurface {
             servo.step(&mut ctx.scene.meshes[k], ctx.dt);
         }
     }
+    fn pre_force_requests(&self, _step: u64, setup: bool) -> Vec<DeckRequest> {
+        match &self.surface {
+            Some(s) if !setup => s.variables().into_iter().map(|n| DeckRequest::Value(format!("v_{n}"))).collect(),
+            _ => Vec::new(),
+        }
+    }
     fn final_integrate_requests(&self, _step: u64) -> Vec<DeckRequest> {
         match self.servo.as_ref().map(|s| &s.target) {
             Some(super::servo::Target::Variable(name)) => vec![DeckRequest::Value(format!("v_{name}"))],
             _ => Vec::new(),
         }
     }
-    fn deck_answers(&mut self, _step: u64, answers: Vec<DeckAnswer>, _ctx: &mut FixContext) -> Result<(), String> {
+    fn deck_answers(&mut self, _step: u64, answers: Vec<DeckAnswer>, ctx: &mut FixContext) -> Result<(), String> {
+        // A mesh has either a servo (final_integrate's target) or a surface motion
+        // (pre_force's variables), never both.
+        if let Some(surface) = self.surface.as_mut() {
+            let mut values = answers.iter().filter_map(|a| if let DeckAnswer::Number(v) = a { Some(*v) } else { None });
+            match surface {
+                SurfaceMotion::Vel { value, vars } => {
+                    for (slot, var) in value.iter_mut().zip(vars.iter()) {
+                        if var.is_some() {
+                            *slot = values.next().unwrap_or(*slot);
+                        }
+                    }
+                }
+                SurfaceMotion::Spin { omega, .. } => *omega = values.next().unwrap_or(*omega),
+            }
+            if let Some(k) = ctx.scene.mesh_index(&self.id) {
+                surface.apply(&mut ctx.scene.meshes[k]);
+            }
+            return Ok(());
+        }
         if let Some(DeckAnswer::Number(t)) = answers.first() {
             if *t == 0. {
                 return Err(format!("fix {}: Set point (desired force/torque/shear) has to be != 0.0: the target_val variable is 0", self.id));
@@ -117,6 +190,13 @@ impl Fix for MeshSurface {
                 servo.control(mesh.force, ctx.dt, self.servo_target.take());
                 mesh.velocity = Some(servo.vcm);
             }
+        }
+    }
+    fn vector_len(&self, _scene: &Scene) -> usize {
+        match (self.stress, self.servo.is_some()) {
+            (false, _) => 0,
+            (true, false) => 9,
+            (true, true) => 12,
         }
     }
     fn vector(&self, index: usize, scene: &Scene) -> Result<f64, String> {

@@ -1,0 +1,53 @@
+//! The contacts as `compute pair/gran/local` reports them (PairGran::compute_pgl): every
+//! listed pair evaluated again with the current positions and velocities, as LIGGGHTS does
+//! when the compute is invoked at output time, without changing any force, torque or history
+//! (computeflag = shearupdate = 0). One record per touching pair, in the pair loop's order.
+
+use eepa_law::contact::{ContactForces, Kinematics};
+use eepa_law::Vec3;
+
+use super::force::{self, ParticleView, Tally};
+use super::{Settings, StepState};
+use crate::scene::Scene;
+
+/// One touching pair: particle indices, the contact's force and torque on i, its history
+/// (the law's history values, `ResolvedGran::history_len` of them).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PairRecord {
+    pub i: usize,
+    pub j: usize,
+    pub force: Vec3,
+    pub torque: Vec3,
+    pub history: Vec<f64>,
+}
+
+/// A tally that keeps every pair contact it is shown, with the first `.1` history values.
+struct Recorder(Vec<PairRecord>, usize);
+
+impl<K> Tally<K> for Recorder {
+    const RECORDS: bool = true;
+    fn pair(&mut self, _: &K, i: usize, j: usize, _: u32, _: u32, _: &Kinematics, c: &ContactForces, _: f64, history: &[f64], _: f64, _: bool) {
+        self.0.push(PairRecord { i, j, force: c.force_i, torque: c.torque_i, history: history[..self.1.min(history.len())].to_vec() });
+    }
+    fn wall(&mut self, _: &K, _: usize, _: u32, _: &Kinematics, _: &ContactForces, _: f64, _: &[f64], _: f64, _: Vec3, _: bool) {}
+}
+
+/// The touching pairs now, evaluated on copies of the contact state and into scratch force
+/// arrays: the run goes on exactly as without the evaluation.
+pub fn pair_contacts(scene: &Scene, state: &StepState, settings: &Settings) -> Vec<PairRecord> {
+    let Some(law) = state.law.as_ref() else { return Vec::new() };
+    let p = &scene.particles;
+    let n = p.len();
+    let mut contacts = state.contacts.clone();
+    let (mut f, mut torque) = (vec![[0.0; 3]; n], vec![[0.0; 3]; n]);
+    let mut bound = if state.implicit_rolling { vec![0.0; n] } else { Vec::new() };
+    let view = ParticleView { kind: &p.kind, x: &p.x, v: &p.v, omega: &p.omega, radius: &p.radius, mass: &p.mass };
+    let mut recorder = Recorder(Vec::new(), law.history_len);
+    crate::with_kernel!(law, k => {
+        if contacts.constants.len() != contacts.pairs.len() {
+            force::pair_constants(&k, view, &mut contacts);
+        }
+        force::pair_forces(&k, view, &mut contacts, &mut f, &mut torque, &mut bound, settings.dt, false, &mut recorder)
+    });
+    recorder.0
+}
