@@ -93,29 +93,31 @@ fn each_fix_answered(
     requests: impl Fn(&dyn crate::step::fix::Fix, u64) -> Vec<DeckRequest>,
     hook: fn(&mut step::World, usize),
 ) -> Result<(), String> {
-    let step = engine.step;
     for k in 0..engine.fixes.len() {
-        let asked = requests(engine.fixes[k].as_ref(), step);
-        if !asked.is_empty() {
-            let answers = answer(engine, &asked, vars).map_err(|e| format!("fix {}: {e}", engine.fixes[k].id()))?;
-            engine.world().fix_hook(k, true, |f, ctx| f.deck_answers(step, answers, ctx))?;
-        }
+        let asked = requests(engine.fixes[k].as_ref(), engine.step);
+        answer_fix(engine, vars, k, &asked, true)?;
         hook(&mut engine.world(), k);
     }
     Ok(())
 }
 
+/// Give fix `k` the deck's answers to `requests` (nothing when it asked nothing); `update` as
+/// in the fix's hooks (false during a run's set-up).
+fn answer_fix(engine: &mut Engine, vars: Option<VariableReader>, k: usize, requests: &[DeckRequest], update: bool) -> Result<(), String> {
+    if requests.is_empty() {
+        return Ok(());
+    }
+    let step = engine.step;
+    let answers = answer(engine, requests, vars).map_err(|e| format!("fix {}: {e}", engine.fixes[k].id()))?;
+    engine.world().fix_hook(k, update, |f, ctx| f.deck_answers(step, answers, ctx))
+}
+
 /// What fixes ask of the deck before their `pre_force` (fix adapt's variable), answered
 /// after the step's neighbour rebuild, in deck order.
 fn pre_force_answers(engine: &mut Engine, vars: Option<VariableReader>, setup: bool) -> Result<(), String> {
-    let step = engine.step;
     for k in 0..engine.fixes.len() {
-        let requests = engine.fixes[k].pre_force_requests(step, setup);
-        if requests.is_empty() {
-            continue;
-        }
-        let answers = answer(engine, &requests, vars).map_err(|e| format!("fix {}: {e}", engine.fixes[k].id()))?;
-        engine.world().fix_hook(k, !setup, |f, ctx| f.deck_answers(step, answers, ctx))?;
+        let requests = engine.fixes[k].pre_force_requests(engine.step, setup);
+        answer_fix(engine, vars, k, &requests, !setup)?;
     }
     Ok(())
 }
@@ -130,11 +132,7 @@ fn end_of_step(engine: &mut Engine, vars: Option<VariableReader>, setup: bool) -
             engine.world().fix_hook(k, true, |f, ctx| f.end_of_step(ctx))?;
         }
         let requests = engine.fixes[k].deck_requests(step, setup);
-        if requests.is_empty() {
-            continue;
-        }
-        let answers = answer(engine, &requests, vars).map_err(|e| format!("fix {}: {e}", engine.fixes[k].id()))?;
-        engine.world().fix_hook(k, !setup, |f, ctx| f.deck_answers(step, answers, ctx))?;
+        answer_fix(engine, vars, k, &requests, !setup)?;
     }
     Ok(())
 }

@@ -113,6 +113,8 @@ pub struct StepState {
     pub radii_vary: bool,
     /// This run has warned that grown spheres have pairs the neighbour search misses.
     pub warned_unsearched: bool,
+    /// `Particles::resized` when the pair constants were last cleared for it.
+    pub constants_resized: u64,
     /// `-unstable warn`: the stability detector warns (once per run) instead of stopping.
     pub unstable_warn: bool,
     /// This run has warned that it is unstable.
@@ -375,8 +377,9 @@ fn compute_forces(w: &mut World, update: bool) {
         }
     }
     w.each_fix(update, |f, ctx| f.pre_force(ctx));
-    if w.state.radii_vary {
-        // The cached m* and R* follow the radii and masses a fix may just have changed.
+    if w.scene.particles.resized != w.state.constants_resized {
+        // The cached m* and R* follow the radii and masses a fix has just changed.
+        w.state.constants_resized = w.scene.particles.resized;
         w.state.contacts.constants.clear();
     }
     let n = w.scene.particles.len();
