@@ -47,7 +47,7 @@ fn unsupported_styles_and_keywords_are_named() {
     fails_with(&format!("{HEAD}pair_style gran model luding tangential history\n"), &["in.deck:12: pair_style:", "'luding'"]);
     fails_with(&format!("{HEAD}pair_style gran model hertz tangential history bogus on\n"), &["in.deck:12:", "setting 'bogus'"]);
     fails_with(&format!("{HEAD}units lj\n"), &["in.deck:12: units:", "'lj'"]);
-    fails_with("atom_style granular\nboundary p p p\n", &["in.deck:2: boundary:", "periodic"]);
+    fails_with("atom_style granular\nboundary pf p p\n", &["in.deck:2: boundary:", "both sides of a periodic boundary must be periodic"]);
     fails_with(&format!("{HEAD}neigh_modify exclude type 1 1\n"), &["in.deck:12: neigh_modify:", "'exclude'"]);
     fails_with(&format!("{HEAD}fix w all wall/gran model hertz tangential history primitive type 1 sphere 1\n"), &["in.deck:12: fix:", "'sphere'"]);
     fails_with(
@@ -414,4 +414,15 @@ fn a_new_thermo_style_drops_the_thermo_modify_settings_with_liggghts_warning() {
     assert!(err.contains("WARNING: New thermo_style command, previous thermo_modify settings will be lost") || out.contains("WARNING: New thermo_style command"), "{out}{err}");
     // The float format is LIGGGHTS' default again (%14.8g: 0 prints as 0, not 0.000).
     assert!(out.lines().any(|l| l.split_whitespace().collect::<Vec<_>>() == ["10", "0"]), "{out}");
+}
+
+#[test]
+fn delete_atoms_names_its_errors() {
+    fails_with("atom_style granular\ndelete_atoms region r\n", &["in.deck:2: delete_atoms:", "before simulation box is defined"]);
+    fails_with(&format!("{HEAD}delete_atoms region nowhere\n"), &["in.deck:12: delete_atoms:", "Could not find delete_atoms region ID 'nowhere'"]);
+    fails_with(&format!("{HEAD}delete_atoms group none\n"), &["in.deck:12: delete_atoms:", "Could not find delete_atoms group ID 'none'"]);
+    fails_with(&format!("{HEAD}delete_atoms overlap 0.001 all all\n"), &["in.deck:12: delete_atoms:", "'overlap' is not supported"]);
+    fails_with(&format!("{HEAD}delete_atoms group all compress maybe\n"), &["in.deck:12: delete_atoms:", "expecting 'yes' or 'no' after 'compress'"]);
+    fails_with(&format!("{HEAD}delete_atoms group all mol yes\n"), &["in.deck:12: delete_atoms:", "'mol' is not supported"]);
+    fails_with(&format!("{HEAD}delete_atoms\n"), &["in.deck:12: delete_atoms:", "expected 'delete_atoms region ID | group ID"]);
 }

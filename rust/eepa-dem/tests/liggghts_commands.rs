@@ -148,3 +148,55 @@ fn thermo_keywords_and_run_progress_functions_match_liggghts() {
     assert_eq!(a.len(), 19, "{a:?}");
     assert_eq!(a, b, "thermo rows differ from LIGGGHTS'");
 }
+
+/// A bed poured into a walled box (or a box periodic in x and y), then `delete_atoms region`
+/// (IDs renumbered: LIGGGHTS' contact histories keep naming partners by their old IDs, so
+/// most are lost or land on another pair; eepa-dem must lose and misplace the same ones) and
+/// `delete_atoms group ... compress no`, each followed by a run. Every dumped value must be
+/// bit-identical.
+fn delete_deck(file: &str, periodic: bool) -> String {
+    let walls = if periodic {
+        String::new()
+    } else {
+        ["xplane -0.005", "xplane 0.005", "yplane -0.004", "yplane 0.004"]
+            .iter()
+            .enumerate()
+            .map(|(k, w)| format!("fix side{k} all wall/gran model hertz tangential history primitive type 2 {w}\n"))
+            .collect()
+    };
+    format!(
+        "atom_style granular\natom_modify map array\nboundary {}\nnewton off\ncommunicate single vel yes\nunits si\n\
+         region domain block -0.005 0.005 -0.004 0.004 0 0.016 units box\ncreate_box 2 domain\n\
+         neighbor 0.0002 bin\nneigh_modify delay 0\ntimestep 2e-6\n{HERTZ}\
+         fix wall all wall/gran model hertz tangential history rolling_friction cdt primitive type 2 zplane 0\n{walls}\
+         fix pts all particletemplate/sphere 15485863 atom_type 1 density constant 2500 radius constant 0.0005\n\
+         fix pts2 all particletemplate/sphere 15485867 atom_type 1 density constant 2500 radius constant 0.0004\n\
+         fix pdd all particledistribution/discrete 32452843 2 pts 0.6 pts2 0.4\n\
+         region ins block -0.0045 0.0045 -0.0035 0.0035 0.001 0.015 units box\n\
+         fix ins all insert/pack seed 86028157 distributiontemplate pdd insert_every once overlapcheck yes vel constant 0.1 0.2 -0.3 particles_in_region 220 region ins\n\
+         fix grav all gravity 9.81 vector 0 0 -1\nfix integr all nve/sphere\n\
+         dump d all custom 250 {file} {DUMP_COLUMNS}\ndump_modify d format \"%d{}\"\n\
+         thermo_style custom step atoms ke\nthermo 1000\nthermo_modify format float %.17g\nrun 8000\n\
+         region top block -0.003 0.003 -0.004 0.004 0.0025 0.016 units box\ndelete_atoms region top\nrun 4000\n\
+         group few id 1:40:3\ndelete_atoms group few compress no\nrun 3000\n",
+        if periodic { "p p m" } else { "m m m" },
+        " %.17g".repeat(15)
+    )
+}
+
+#[test]
+fn delete_atoms_matches_liggghts_bit_for_bit_with_its_renumbered_histories() {
+    for periodic in [false, true] {
+        let label = if periodic { "delete_atoms, periodic box" } else { "delete_atoms, walled box" };
+        let dir = tempfile::tempdir().unwrap();
+        run_liggghts(dir.path(), &delete_deck("dump.liggghts", periodic));
+        let screen = run_dem(dir.path(), &delete_deck("dump.dem", periodic));
+        let deleted = |text: &str| text.lines().filter(|l| l.starts_with("Deleted ")).map(String::from).collect::<Vec<_>>();
+        let log = std::fs::read_to_string(dir.path().join("log.liggghts")).unwrap();
+        assert_eq!(deleted(&screen).len(), 2, "{label}: {screen}");
+        assert_eq!(deleted(&screen), deleted(&log), "{label}: the deleted counts differ");
+        assert_same_history(dir.path(), label);
+        let (_, _, exact, total) = compare_dumps(&dir.path().join("dump.liggghts"), &dir.path().join("dump.dem"));
+        assert_eq!(exact, total, "{label}: not bit-identical");
+    }
+}

@@ -1,5 +1,5 @@
-//! Commands that create or change particles: `create_atoms`, `set`, `velocity`, and the data
-//! files (`read_data`, `write_data`).
+//! Commands that create, change or remove particles: `create_atoms`, `set`, `velocity`,
+//! `delete_atoms`, and the data files (`read_data`, `write_data`).
 
 use std::io::Write;
 
@@ -43,6 +43,86 @@ impl Engine {
         self.scene.particles.push_default(id, kind as u32, x);
         self.state.force_rebuild = true;
         self.out.line("Created 1 atoms");
+        Ok(())
+    }
+
+    /// `delete_atoms region ID | group ID [compress yes|no]` (delete_atoms.cpp): the deleted
+    /// particles' places are filled by the last particle, one at a time, and with `compress
+    /// yes` (the default) the IDs are renumbered 1..N in index order. Contact histories stay
+    /// with the particles that hold them and keep naming their partners by the IDs they had,
+    /// so that after renumbering the next build matches them as LIGGGHTS does (see
+    /// `PairContacts::rebuild`).
+    pub(super) fn delete_atoms(&mut self, args: &[String]) -> Result<(), String> {
+        if self.scene.domain.is_none() {
+            return Err("Delete_atoms command before simulation box is defined".into());
+        }
+        if !self.restart_states.is_empty() && !self.has_run {
+            return Err("If restart file is read, delete_atoms command must come after first 'run' command".into());
+        }
+        let (style, name) = match args {
+            [s, n, ..] => (s.as_str(), n.as_str()),
+            _ => return Err("expected 'delete_atoms region ID | group ID [compress yes|no]'".into()),
+        };
+        let p = &self.scene.particles;
+        let mut dlist: Vec<bool> = match style {
+            "region" => {
+                let r = self.scene.region(name).map_err(|_| format!("Could not find delete_atoms region ID '{name}'"))?;
+                p.x.iter().map(|&x| r.contains(x)).collect()
+            }
+            "group" => {
+                let bit = self.groupbit(name).map_err(|_| format!("Could not find delete_atoms group ID '{name}'"))?;
+                p.mask.iter().map(|&m| m & bit != 0).collect()
+            }
+            "overlap" | "porosity" => return Err(format!("delete_atoms style '{style}' is not supported (region, group)")),
+            other => return Err(format!("Illegal delete_atoms command: style '{other}' (region, group)")),
+        };
+        let mut compress = true;
+        let mut k = 2;
+        while k < args.len() {
+            match (args[k].as_str(), expect_keyword_value(args, k)?) {
+                ("compress", _) => compress = crate::scene::parse::yes_no(args, k)?,
+                ("mol", _) => return Err("delete_atoms 'mol' is not supported (granular atoms have no molecule IDs)".into()),
+                (other, _) => return Err(format!("Illegal delete_atoms command: keyword '{other}'")),
+            }
+            k += 2;
+        }
+        let before = p.len();
+        // The particle at each index of the last build, by the ID it has now (before this
+        // deletion): the holder of that index's contact-history entries.
+        let held: Vec<u32> = match self.state.holders.take() {
+            Some(h) => h,
+            None => self.state.ids_at_build.iter().take(self.state.contacts.nlocal).copied().collect(),
+        };
+        let mut order: Vec<usize> = (0..before).collect();
+        let (mut i, mut n) = (0, before);
+        while i < n {
+            if dlist[i] {
+                order[i] = order[n - 1];
+                dlist[i] = dlist[n - 1];
+                n -= 1;
+            } else {
+                i += 1;
+            }
+        }
+        order.truncate(n);
+        let old_ids = self.scene.particles.id.clone();
+        self.scene.particles.reorder(&order);
+        for f in self.fixes.iter_mut() {
+            f.particles_removed(&order);
+        }
+        if compress {
+            for (k, id) in self.scene.particles.id.iter_mut().enumerate() {
+                *id = k as u32 + 1;
+            }
+        }
+        // Old ID → ID now (0: deleted), for the holders of the history entries.
+        let mut now = std::collections::HashMap::with_capacity(before);
+        for (k, &old) in order.iter().enumerate() {
+            now.insert(old_ids[old], self.scene.particles.id[k]);
+        }
+        self.state.holders = Some(held.iter().map(|t| now.get(t).copied().unwrap_or(0)).collect());
+        self.state.force_rebuild = true;
+        self.out.line(&format!("Deleted {} atoms, new total = {n}", before - n));
         Ok(())
     }
 
@@ -177,9 +257,13 @@ impl Engine {
         let data = crate::state::data_file::read(path)?;
         let boundary = self.scene.boundary.unwrap_or([[Boundary::Fixed; 2]; 3]);
         let domain = Domain { lo: data.lo, hi: data.hi, lo_initial: data.lo, hi_initial: data.hi, boundary, ntypes: data.ntypes };
-        for a in &data.atoms {
+        let mut atoms = data.atoms.clone();
+        for a in atoms.iter_mut() {
+            domain.remap(&mut a.x, &mut a.image);
+        }
+        for a in &atoms {
             let outside = (0..3).any(|d| !(a.x[d] >= data.lo[d] && a.x[d] <= data.hi[d]));
-            if outside && boundary.iter().flatten().all(|&b| b == Boundary::Fixed) {
+            if outside && boundary.iter().flatten().all(|&b| matches!(b, Boundary::Fixed | Boundary::Periodic)) {
                 return Err(format!("{path}: atom {} at ({}, {}, {}) is outside the box (Did not assign all atoms correctly)", a.id, a.x[0], a.x[1], a.x[2]));
             }
         }
@@ -191,8 +275,9 @@ impl Engine {
         self.time_origin = 0.0;
         self.time_origin_step = 0;
         let p = &mut self.scene.particles;
-        for a in &data.atoms {
+        for a in &atoms {
             let k = p.push(a.id, a.kind, a.x, a.radius, a.density, a.mass);
+            p.image[k] = a.image;
             p.v[k] = a.v;
             p.omega[k] = a.omega;
         }

@@ -162,6 +162,7 @@ impl Engine {
             "create_atoms" => self.create_atoms(args),
             "set" => self.set(args),
             "velocity" => self.velocity(args),
+            "delete_atoms" => self.delete_atoms(args),
             "compute" => self.compute(args),
             "uncompute" => self.uncompute(args),
             "thermo" => {

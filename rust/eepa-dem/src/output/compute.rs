@@ -135,11 +135,26 @@ impl Compute for ContactAtom {
         }
         let p = &engine.scene.particles;
         let mut count = vec![0.0; p.len()];
-        // The half list of a fresh build: i < j, tallied for both when i is in the group.
-        for [i, j] in crate::step::neighbour::build_pairs(&p.x, &p.radius, self.skin) {
-            if p.mask[i as usize] & self.groupbit != 0 {
-                count[i as usize] += 1.0;
-                count[j as usize] += 1.0;
+        let Some(im) = engine.scene.images.as_ref() else {
+            // The half list of a fresh build: i < j, tallied for both when i is in the group.
+            for [i, j] in crate::step::neighbour::build_pairs(&p.x, &p.radius, self.skin) {
+                if p.mask[i as usize] & self.groupbit != 0 {
+                    count[i as usize] += 1.0;
+                    count[j as usize] += 1.0;
+                }
+            }
+            return Ok(count);
+        };
+        // With periodic sides, over the particles and their images: a pair across a side is
+        // listed at each of its particles, which counts it (its image's count is dropped).
+        let joint = im.with_particles(p);
+        for [i, j] in crate::step::neighbour::build_pairs(&joint.x, &joint.radius, self.skin) {
+            let (i, j) = (i as usize, j as usize);
+            if joint.keeps(i, j) && p.mask[i] & self.groupbit != 0 {
+                count[i] += 1.0;
+                if j < joint.nlocal {
+                    count[j] += 1.0;
+                }
             }
         }
         Ok(count)
@@ -152,6 +167,8 @@ pub enum Attribute {
     Id,
     Type,
     X(usize),
+    /// xu, yu, zu: the position unwrapped across periodic sides, x + image · L.
+    Unwrapped(usize),
     V(usize),
     F(usize),
     Omega(usize),
@@ -170,6 +187,9 @@ impl Attribute {
             "x" => Attribute::X(0),
             "y" => Attribute::X(1),
             "z" => Attribute::X(2),
+            "xu" => Attribute::Unwrapped(0),
+            "yu" => Attribute::Unwrapped(1),
+            "zu" => Attribute::Unwrapped(2),
             "vx" => Attribute::V(0),
             "vy" => Attribute::V(1),
             "vz" => Attribute::V(2),
@@ -196,6 +216,10 @@ impl Attribute {
             Attribute::Id => p.id[i] as f64,
             Attribute::Type => p.kind[i] as f64,
             Attribute::X(d) => p.x[i][d],
+            Attribute::Unwrapped(d) => {
+                let period = scene.domain.as_ref().map_or(0.0, |b| b.hi[d] - b.lo[d]);
+                p.x[i][d] + p.image[i][d] as f64 * period
+            }
             Attribute::V(d) => p.v[i][d],
             Attribute::F(d) => p.f[i][d],
             Attribute::Omega(d) => p.omega[i][d],
@@ -463,7 +487,30 @@ impl PairGranLocal {
         use eepa_law::vector::{dot, norm, sub};
         use LocalField::*;
         let p = &scene.particles;
-        let rows: Vec<&crate::step::local::PairRecord> = pairs.iter().filter(|r| p.mask[r.i] & self.groupbit != 0 && p.mask[r.j] & self.groupbit != 0).collect();
+        // With periodic sides j may be an image: its position is the image's, the rest its
+        // particle's.
+        let joint = scene.images.as_ref().map(|im| im.with_particles(p));
+        let (x, v, radius): (&[Vec3], &[Vec3], &[f64]) = match &joint {
+            Some(im) => (&im.x, &im.v, &im.radius),
+            None => (&p.x, &p.v, &p.radius),
+        };
+        let home = |k: usize| scene.images.as_ref().map_or(k, |im| im.particle(k));
+        let image = |k: usize| k >= p.len();
+        // A pair across a side is listed at both particles; LIGGGHTS reports it once, from
+        // the particle of higher ID.
+        let rows: Vec<&crate::step::local::PairRecord> = pairs
+            .iter()
+            .filter(|r| p.mask[r.i] & self.groupbit != 0 && p.mask[home(r.j)] & self.groupbit != 0)
+            .filter(|r| !image(r.j) || p.id[r.i] > p.id[home(r.j)])
+            .collect();
+        // Positions are reported wrapped into the box (Domain::remap).
+        let wrapped = |k: usize| {
+            let mut x = x[k];
+            if let Some(d) = scene.domain.as_ref() {
+                d.remap(&mut x, &mut [0; 3]);
+            }
+            x
+        };
         let mut cols: Vec<Vec<f64>> = Vec::new();
         let mut push = |values: &mut dyn FnMut(&crate::step::local::PairRecord) -> Vec<f64>, width: usize| {
             let start = cols.len();
@@ -476,7 +523,7 @@ impl PairGranLocal {
         };
         // The unit normal from i to j and a vector's parts along it and across it.
         let unit = |r: &crate::step::local::PairRecord| {
-            let d = sub(p.x[r.j], p.x[r.i]);
+            let d = sub(x[r.j], x[r.i]);
             let inv = 1. / norm(d);
             [d[0] * inv, d[1] * inv, d[2] * inv]
         };
@@ -486,9 +533,9 @@ impl PairGranLocal {
         };
         for field in &self.fields {
             match field {
-                Pos => push(&mut |r| [p.x[r.i], p.x[r.j]].concat(), 6),
-                Vel => push(&mut |r| [p.v[r.i], p.v[r.j]].concat(), 6),
-                Id => push(&mut |r| vec![p.id[r.i] as f64, p.id[r.j] as f64, 0.0], 3),
+                Pos => push(&mut |r| [wrapped(r.i), wrapped(r.j)].concat(), 6),
+                Vel => push(&mut |r| [v[r.i], v[r.j]].concat(), 6),
+                Id => push(&mut |r| vec![p.id[r.i] as f64, p.id[home(r.j)] as f64, if image(r.j) { 1.0 } else { 0.0 }], 3),
                 Force => push(&mut |r| r.force.to_vec(), 3),
                 ForceNormal => push(&mut |r| along(r.force, unit(r)).to_vec(), 3),
                 ForceTangential => push(&mut |r| sub(r.force, along(r.force, unit(r))).to_vec(), 3),
@@ -498,19 +545,19 @@ impl PairGranLocal {
                 History => push(&mut |r| r.history.clone(), history),
                 ContactArea => push(
                     &mut |r| {
-                        let (ri, rj) = (p.radius[r.i], p.radius[r.j]);
-                        let d = sub(p.x[r.i], p.x[r.j]);
+                        let (ri, rj) = (radius[r.i], radius[r.j]);
+                        let d = sub(x[r.i], x[r.j]);
                         let rsq = dot(d, d);
                         let dist = rsq.sqrt();
                         vec![-std::f64::consts::PI / 4. * ((dist - ri - rj) * (dist + ri - rj) * (dist - ri + rj) * (dist + ri + rj)) / rsq]
                     },
                     1,
                 ),
-                Delta => push(&mut |r| vec![p.radius[r.i] + p.radius[r.j] - norm(sub(p.x[r.i], p.x[r.j]))], 1),
+                Delta => push(&mut |r| vec![radius[r.i] + radius[r.j] - norm(sub(x[r.i], x[r.j]))], 1),
                 ContactPoint => push(
                     &mut |r| {
-                        let (ri, rj) = (p.radius[r.i], p.radius[r.j]);
-                        (0..3).map(|d| (p.x[r.i][d] * rj + p.x[r.j][d] * ri) / (ri + rj)).collect()
+                        let (ri, rj) = (radius[r.i], radius[r.j]);
+                        (0..3).map(|d| (x[r.i][d] * rj + x[r.j][d] * ri) / (ri + rj)).collect()
                     },
                     3,
                 ),

@@ -18,8 +18,8 @@ use crate::scene::{Boundary, Scene};
 #[derive(Clone, Debug, PartialEq)]
 pub enum Column {
     Attr(Attribute),
-    /// ix, iy, iz: image flags, always 0 without periodic boundaries.
-    Image,
+    /// ix, iy, iz: image flags (0 without periodic boundaries).
+    Image(usize),
     /// A per-atom compute `c_ID` or `c_ID[k]` (a local one in `dump local`).
     Compute(String, Option<usize>),
     /// `index` of `dump local`: the row number, from 1.
@@ -31,8 +31,8 @@ impl Column {
         if let Some(a) = Attribute::parse(name) {
             return Ok(Column::Attr(a));
         }
-        if matches!(name, "ix" | "iy" | "iz") {
-            return Ok(Column::Image);
+        if let Some(d) = ["ix", "iy", "iz"].iter().position(|&c| c == name) {
+            return Ok(Column::Image(d));
         }
         if let Some(body) = name.strip_prefix("c_") {
             return Ok(match body.split_once('[') {
@@ -51,7 +51,7 @@ impl Column {
     }
 
     fn is_int(&self) -> bool {
-        matches!(self, Column::Attr(Attribute::Id) | Column::Attr(Attribute::Type) | Column::Image | Column::Index)
+        matches!(self, Column::Attr(Attribute::Id) | Column::Attr(Attribute::Type) | Column::Image(_) | Column::Index)
     }
 }
 
@@ -309,7 +309,7 @@ impl DumpCustom {
         for c in &self.columns {
             table.push(match c {
                 Column::Attr(a) => members.iter().map(|&i| a.value(scene, i)).collect(),
-                Column::Image => vec![0.0; members.len()],
+                Column::Image(d) => members.iter().map(|&i| p.image[i][*d] as f64).collect(),
                 Column::Index => (1..=members.len()).map(|k| k as f64).collect(),
                 Column::Compute(..) => {
                     let values = computed.get(next_compute).ok_or("dump: internal error: missing compute column")?;
@@ -400,6 +400,7 @@ impl DumpCustom {
             Boundary::Fixed => 'f',
             Boundary::Shrink => 's',
             Boundary::ShrinkMin => 'm',
+            Boundary::Periodic => 'p',
         };
         text.push_str("ITEM: BOX BOUNDS");
         for side in b {

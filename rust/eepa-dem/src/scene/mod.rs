@@ -6,6 +6,7 @@ pub mod materials;
 pub mod mesh;
 pub mod parse;
 pub mod particles;
+pub mod periodic;
 pub mod properties;
 pub mod random;
 pub mod region;
@@ -28,6 +29,8 @@ pub enum Boundary {
     Shrink,
     /// `m`: shrink-wrapped, but never inside the initial bound.
     ShrinkMin,
+    /// `p`: periodic; a particle leaving one side enters at the other (`scene::periodic`).
+    Periodic,
 }
 
 impl Boundary {
@@ -36,7 +39,7 @@ impl Boundary {
             'f' => Ok(Boundary::Fixed),
             's' => Ok(Boundary::Shrink),
             'm' => Ok(Boundary::ShrinkMin),
-            'p' => Err("periodic boundaries ('p') are not supported".into()),
+            'p' => Ok(Boundary::Periodic),
             other => Err(format!("boundary style '{other}' is not one of f, s, m")),
         }
     }
@@ -54,6 +57,9 @@ impl Boundary {
                 [lo, hi] => [Boundary::parse(*lo)?, Boundary::parse(*hi)?],
                 _ => return Err(format!("boundary style '{word}' must be one or two letters")),
             };
+            if (out[d][0] == Boundary::Periodic) != (out[d][1] == Boundary::Periodic) {
+                return Err(format!("boundary style '{word}': both sides of a periodic boundary must be periodic"));
+            }
         }
         Ok(out)
     }
@@ -77,6 +83,53 @@ pub struct Domain {
 }
 
 impl Domain {
+    /// Which dimensions are periodic.
+    pub fn periodic(&self) -> [bool; 3] {
+        [0, 1, 2].map(|d| self.boundary[d][0] == Boundary::Periodic)
+    }
+
+    /// Whether any dimension is periodic.
+    pub fn any_periodic(&self) -> bool {
+        self.periodic().iter().any(|&p| p)
+    }
+
+    /// Domain::pbc: put every particle outside a periodic dimension's [lo, hi) back in by one
+    /// box length, counting the crossing in its image flag (LAMMPS wraps only at neighbour
+    /// builds; in between a particle may stand a little outside).
+    pub fn pbc(&self, x: &mut [Vec3], image: &mut [[i32; 3]]) {
+        for d in (0..3).filter(|&d| self.periodic()[d]) {
+            let period = self.hi[d] - self.lo[d];
+            for (p, img) in x.iter_mut().zip(image.iter_mut()) {
+                if p[d] < self.lo[d] {
+                    p[d] += period;
+                    img[d] -= 1;
+                }
+                if p[d] >= self.hi[d] {
+                    p[d] -= period;
+                    p[d] = p[d].max(self.lo[d]);
+                    img[d] += 1;
+                }
+            }
+        }
+    }
+
+    /// Domain::remap: a position put into the box along periodic dimensions by as many box
+    /// lengths as it takes, counted in its image flags (read_data).
+    pub fn remap(&self, x: &mut Vec3, image: &mut [i32; 3]) {
+        for d in (0..3).filter(|&d| self.periodic()[d]) {
+            let period = self.hi[d] - self.lo[d];
+            while x[d] < self.lo[d] {
+                x[d] += period;
+                image[d] -= 1;
+            }
+            while x[d] >= self.hi[d] {
+                x[d] -= period;
+                image[d] += 1;
+            }
+            x[d] = x[d].max(self.lo[d]);
+        }
+    }
+
     /// Whether `p` lies inside the box: lo ≤ p < hi, LAMMPS' test of who owns an atom.
     pub fn contains(&self, p: Vec3) -> bool {
         (0..3).all(|d| p[d] >= self.lo[d] && p[d] < self.hi[d])
@@ -120,17 +173,17 @@ impl Domain {
             }
         }
         for d in 0..3 {
-            if self.boundary[d].iter().all(|&b| b == Boundary::Fixed) || lo[d] > hi[d] {
+            if self.boundary[d].iter().all(|&b| matches!(b, Boundary::Fixed | Boundary::Periodic)) || lo[d] > hi[d] {
                 continue;
             }
             let small = SMALL * (self.hi_initial[d] - self.lo_initial[d]);
             match self.boundary[d][0] {
-                Boundary::Fixed => {}
+                Boundary::Fixed | Boundary::Periodic => {}
                 Boundary::Shrink => self.lo[d] = lo[d] - small,
                 Boundary::ShrinkMin => self.lo[d] = (lo[d] - small).min(self.lo_initial[d]),
             }
             match self.boundary[d][1] {
-                Boundary::Fixed => {}
+                Boundary::Fixed | Boundary::Periodic => {}
                 Boundary::Shrink => self.hi[d] = hi[d] + small,
                 Boundary::ShrinkMin => self.hi[d] = (hi[d] + small).max(self.hi_initial[d]),
             }
@@ -139,7 +192,7 @@ impl Domain {
 
     /// Whether any side shrink-wraps (the box changes: LIGGGHTS' box_change).
     pub fn shrink_wrapped(&self) -> bool {
-        self.boundary.iter().flatten().any(|&b| b != Boundary::Fixed)
+        self.boundary.iter().flatten().any(|&b| matches!(b, Boundary::Shrink | Boundary::ShrinkMin))
     }
 }
 
@@ -160,6 +213,9 @@ pub struct Scene {
     pub meshes: Vec<Mesh>,
     /// `hard_particles yes`.
     pub hard_particles: bool,
+    /// The particles with their periodic images, from the last neighbour build (None
+    /// without periodic sides).
+    pub images: Option<periodic::Images>,
 }
 
 impl Scene {

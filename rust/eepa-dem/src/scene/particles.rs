@@ -31,6 +31,9 @@ pub struct Particles {
     pub density: Vec<f64>,
     /// Mass, kg (LIGGGHTS' rmass).
     pub mass: Vec<f64>,
+    /// Image flags: how many times the sphere has crossed each periodic dimension upwards
+    /// (less downwards); its unwrapped position is x + image · L.
+    pub image: Vec<[i32; 3]>,
     /// Rolling bound C of the current step, N m: Σ μr |Fn| R over the sphere's contacts, summed
     /// by the force loops when an implicit rolling model is on (else empty), read by the spin
     /// updates of nve/sphere. Transient: every force evaluation rebuilds it.
@@ -75,6 +78,7 @@ impl Particles {
         self.radius.push(radius);
         self.density.push(density);
         self.mass.push(mass);
+        self.image.push([0; 3]);
         self.len() - 1
     }
 
@@ -109,6 +113,7 @@ impl Particles {
         pick(&mut self.radius, kept);
         pick(&mut self.density, kept);
         pick(&mut self.mass, kept);
+        pick(&mut self.image, kept);
         // Rebuilt by the next force evaluation, which follows every reordering.
         self.rolling_bound.clear();
     }

@@ -21,7 +21,7 @@
 //!
 //! Numbers are written `%-1.16e` (17 significant digits: they read back bit for bit). As in
 //! LIGGGHTS the density written is mass / (4π/3 R³), the mass read is 4π/3 R³ ρ; image flags
-//! are written 0 0 0 (no periodic boundaries) and ignored when read.
+//! are written and read (0 0 0 when absent).
 
 use std::fmt::Write as _;
 
@@ -43,6 +43,8 @@ pub struct AtomRecord {
     /// kg.
     pub mass: f64,
     pub x: Vec3,
+    /// Image flags (periodic boundaries).
+    pub image: [i32; 3],
     pub v: Vec3,
     pub omega: Vec3,
 }
@@ -166,10 +168,16 @@ pub fn read(path: &str) -> Result<DataFile, String> {
                     }
                     let mass = if radius == 0.0 { density } else { sphere_mass(radius, density) };
                     let x = [num(w[4])?, num(w[5])?, num(w[6])?];
+                    let mut image = [0i32; 3];
+                    if w.len() == 10 {
+                        for d in 0..3 {
+                            image[d] = w[7 + d].parse().map_err(|_| at(*line, &format!("expected an integer image flag, got '{}'", w[7 + d])))?;
+                        }
+                    }
                     if index.insert(id, atoms.len()).is_some() {
                         return Err(at(*line, &format!("duplicate atom ID {id}")));
                     }
-                    atoms.push(AtomRecord { id, kind, radius, density, mass, x, v: [0.0; 3], omega: [0.0; 3] });
+                    atoms.push(AtomRecord { id, kind, radius, density, mass, x, image, v: [0.0; 3], omega: [0.0; 3] });
                 }
             }
             "Velocities" => {
@@ -224,7 +232,8 @@ pub fn write(path: &str, scene: &Scene, step: u64) -> Result<(), String> {
             let r = p.radius[i];
             let density = if r == 0.0 { p.mass[i] } else { p.mass[i] / (4.0 * std::f64::consts::PI / 3.0 * r * r * r) };
             let x = p.x[i];
-            let _ = writeln!(s, "{} {} {} {} {} {} {} 0 0 0", p.id[i], p.kind[i], e(2.0 * r), e(density), e(x[0]), e(x[1]), e(x[2]));
+            let k = p.image[i];
+            let _ = writeln!(s, "{} {} {} {} {} {} {} {} {} {}", p.id[i], p.kind[i], e(2.0 * r), e(density), e(x[0]), e(x[1]), e(x[2]), k[0], k[1], k[2]);
         }
         let _ = write!(s, "\nVelocities\n\n");
         for i in 0..p.len() {

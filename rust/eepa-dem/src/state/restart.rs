@@ -31,8 +31,9 @@ use crate::codec::{Reader, Writer};
 
 const MAGIC: &[u8] = b"EEPA-DEM RESTART\n";
 /// Bumped whenever the layout changes; files of another version are refused with a clear
-/// message. Version 2 added the payload's length and checksum (version 1 had neither).
-pub const VERSION: u32 = 2;
+/// message. Version 2 added the payload's length and checksum (version 1 had neither),
+/// version 3 the particles' image flags (periodic boundaries).
+pub const VERSION: u32 = 3;
 /// Magic, version, payload length, CRC-32.
 const HEADER_LEN: usize = MAGIC.len() + 4 + 8 + 4;
 
@@ -133,6 +134,7 @@ fn boundary_code(b: Boundary) -> u8 {
         Boundary::Fixed => 0,
         Boundary::Shrink => 1,
         Boundary::ShrinkMin => 2,
+        Boundary::Periodic => 3,
     }
 }
 
@@ -141,6 +143,7 @@ fn boundary_of(code: u8) -> Result<Boundary, String> {
         0 => Ok(Boundary::Fixed),
         1 => Ok(Boundary::Shrink),
         2 => Ok(Boundary::ShrinkMin),
+        3 => Ok(Boundary::Periodic),
         other => Err(format!("restart file is corrupt (boundary code {other})")),
     }
 }
@@ -180,6 +183,8 @@ pub fn write(snapshot: &Snapshot, path: &str) -> Result<(), String> {
     for v in [&p.radius, &p.density, &p.mass] {
         w.f64s(v);
     }
+    let image: Vec<u32> = p.image.iter().flatten().map(|&k| k as u32).collect();
+    w.u32s(&image);
     // Contacts, by particle ID: indices may belong to the list's last build.
     let ids = s.ids_at_build;
     w.u64(s.stride as u64);
@@ -228,7 +233,7 @@ pub fn read(path: &str) -> Result<Restored, String> {
     let ntypes = r.u64()? as usize;
     let ngroups = r.u64()? as usize;
     let groups = (0..ngroups).map(|_| r.str()).collect::<Result<Vec<_>, _>>()?;
-    let p = Particles {
+    let mut p = Particles {
         id: r.u32s()?,
         kind: r.u32s()?,
         mask: r.u32s()?,
@@ -240,11 +245,16 @@ pub fn read(path: &str) -> Result<Restored, String> {
         radius: r.f64s()?,
         density: r.f64s()?,
         mass: r.f64s()?,
+        image: Vec::new(),
         rolling_bound: Vec::new(),
         resized: 0,
     };
+    let image = r.u32s()?;
+    if image.len() % 3 == 0 {
+        p.image = image.chunks_exact(3).map(|c| [c[0] as i32, c[1] as i32, c[2] as i32]).collect();
+    }
     let n = p.id.len();
-    if [p.kind.len(), p.mask.len(), p.x.len(), p.v.len(), p.omega.len(), p.f.len(), p.torque.len(), p.radius.len(), p.density.len(), p.mass.len()]
+    if [p.kind.len(), p.mask.len(), p.x.len(), p.v.len(), p.omega.len(), p.f.len(), p.torque.len(), p.radius.len(), p.density.len(), p.mass.len(), p.image.len()]
         .iter()
         .any(|&l| l != n)
     {

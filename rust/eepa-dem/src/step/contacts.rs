@@ -30,8 +30,10 @@ pub struct PairOutput {
 pub struct PairContacts {
     /// History doubles per pair.
     pub stride: usize,
-    /// Listed pairs (particle indices, i < j), sorted.
+    /// Listed pairs (indices, i < j), sorted by i (see [`rebuild`](Self::rebuild)).
     pub pairs: Vec<[u32; 2]>,
+    /// Indices from here on are periodic images (`scene::periodic`), not particles.
+    pub nlocal: usize,
     /// Per-pair constants cached at the build (m*, a law-specific value, R*).
     pub constants: Vec<PairConstants>,
     /// History of pair k at k·stride .. (k+1)·stride.
@@ -94,29 +96,54 @@ impl PairContacts {
         *self = PairContacts::new(stride);
     }
 
-    /// Replace the pair list by `pairs` (sorted, i < j), carrying the history of pairs that
-    /// were touched and touch now, matched by particle IDs. `touching(i, j)` tells whether the
-    /// spheres overlap now; `ids` are the particle IDs by index; `old_ids` the IDs at the
-    /// time the old list was built. When a pair's orientation flipped (its i is the old j,
-    /// after particles were reordered), the history doubles marked in `flip` change sign, as
-    /// LIGGGHTS' contact history does (FixContactHistory stores j's copy negated).
+    /// Replace the pair list by `pairs` (i < j, sorted by i, each i's partners in the order
+    /// their forces are summed: `neighbour::Stencil::order_partners`; the first `nlocal`
+    /// indices are particles, the rest periodic images), carrying the history of pairs that
+    /// were touched and touch now, as LIGGGHTS' contact history fix does:
+    ///
+    /// - the old list leaves each particle a partner list (FixContactHistory::pre_exchange):
+    ///   a touched pair (a, b) gives a the entry (ID of b, history) and, when b is a particle
+    ///   and not an image, b the entry (ID of a, history with the doubles marked in `flip`
+    ///   negated);
+    /// - a new pair (i, j) that touches (`touching(i, j)`) takes the entry of i's list that
+    ///   names the ID of j.
+    ///
+    /// `ids` are the IDs by index now, `old_ids` those at the old build. A list entry names
+    /// its partner by the ID the partner had then; it belongs to the particle that holds it,
+    /// which `holders` names by its ID now where IDs have changed since (`delete_atoms`
+    /// compressing them; 0: the holder is gone), so that entries with stale IDs match as
+    /// LIGGGHTS matches them.
+    #[allow(clippy::too_many_arguments)]
     pub fn rebuild(
         &mut self,
         pairs: Vec<[u32; 2]>,
         ids: &[u32],
+        nlocal: usize,
         old_ids: &[u32],
+        holders: Option<&[u32]>,
         nparticles: usize,
         flip: &[bool],
         touching: impl Fn(usize, usize) -> bool,
     ) {
         let stride = self.stride;
-        // Live histories of the old list, keyed by the ID pair (low, high), with the old i's ID.
-        let mut old: Vec<(u64, usize, u32)> = Vec::new();
+        // The partner lists: (holder ID, partner ID) → old pair, and whether the holder was
+        // its j. An entry a pair leaves its own i comes before a mirrored one of the same key
+        // (a restart lists a pair across a periodic side from both particles).
+        let mut old: Vec<(u64, bool, usize)> = Vec::new();
         if stride > 0 {
+            let holder = |q: usize| holders.map_or(old_ids.get(q).copied(), |h| h.get(q).copied()).filter(|&t| t != 0);
             for (k, pair) in self.pairs.iter().enumerate() {
-                if self.touched[k] {
-                    if let (Some(&a), Some(&b)) = (old_ids.get(pair[0] as usize), old_ids.get(pair[1] as usize)) {
-                        old.push((key(a, b), k, a));
+                if !self.touched[k] {
+                    continue;
+                }
+                let (a, b) = (pair[0] as usize, pair[1] as usize);
+                let (Some(&ta), Some(&tb)) = (old_ids.get(a), old_ids.get(b)) else { continue };
+                if let Some(h) = holder(a) {
+                    old.push((key(h, tb), false, k));
+                }
+                if b < self.nlocal {
+                    if let Some(h) = holder(b) {
+                        old.push((key(h, ta), true, k));
                     }
                 }
             }
@@ -130,11 +157,15 @@ impl PairContacts {
                 if !touching(i, j) {
                     continue;
                 }
-                if let Ok(pos) = old.binary_search_by_key(&key(ids[i], ids[j]), |&(kk, _, _)| kk) {
-                    let (_, from, old_i) = old[pos];
+                let want = key(ids[i], ids[j]);
+                let first = old.partition_point(|&(kk, _, _)| kk < want);
+                if let Some(&(kk, mirrored, from)) = old.get(first) {
+                    if kk != want {
+                        continue;
+                    }
                     let h = &mut history[k * stride..(k + 1) * stride];
                     h.copy_from_slice(&self.history[from * stride..(from + 1) * stride]);
-                    if old_i != ids[i] {
+                    if mirrored {
                         for (v, &f) in h.iter_mut().zip(flip) {
                             if f {
                                 *v = -*v;
@@ -166,24 +197,27 @@ impl PairContacts {
         self.blocks = blocks(&pairs, BLOCK_PAIRS);
         self.constants.clear();
         self.pairs = pairs;
+        self.nlocal = nlocal;
         self.history = history;
         self.touched = touched;
         self.incidence_start = start;
         self.incidence = incidence;
     }
 
-    /// Restore a list written by a restart: `pairs` (indices, sorted, i < j), their history
-    /// (`stride` doubles each) and contact flags; the incidence lists are rebuilt.
+    /// Restore a list written by a restart: `pairs` (particle indices, each pair in the
+    /// orientation it had; a pair across a periodic side appears once from each particle),
+    /// their history (`stride` doubles each) and contact flags. The list serves the next
+    /// build, which carries the histories over by particle ID.
     pub fn restore(&mut self, stride: usize, pairs: Vec<[u32; 2]>, history: Vec<f64>, touched: Vec<bool>, nparticles: usize) -> Result<(), String> {
         if history.len() != pairs.len() * stride || touched.len() != pairs.len() {
             return Err("the restart file's contact history does not match its pair list".into());
         }
-        if pairs.iter().any(|p| p[0] >= p[1] || p[1] as usize >= nparticles) || pairs.windows(2).any(|w| w[0] >= w[1]) {
-            return Err("the restart file's pair list is not a sorted list of particle pairs".into());
+        if pairs.iter().any(|p| p[0] == p[1] || p[0] as usize >= nparticles || p[1] as usize >= nparticles) {
+            return Err("the restart file's pair list is not a list of particle pairs".into());
         }
         *self = PairContacts::new(stride);
         self.stride = stride;
-        self.rebuild(pairs, &[], &[], nparticles, &[], |_, _| false);
+        self.rebuild(pairs, &[], nparticles, &[], None, nparticles, &[], |_, _| false);
         self.history = history;
         self.touched = touched;
         Ok(())
@@ -195,9 +229,9 @@ impl PairContacts {
     }
 }
 
-fn key(a: u32, b: u32) -> u64 {
-    let (lo, hi) = if a < b { (a, b) } else { (b, a) };
-    ((lo as u64) << 32) | hi as u64
+/// A partner-list entry's key: the holder's ID, then the partner's.
+fn key(holder: u32, partner: u32) -> u64 {
+    ((holder as u64) << 32) | partner as u64
 }
 
 #[cfg(test)]
@@ -207,16 +241,51 @@ mod tests {
     #[test]
     fn history_follows_particle_ids_across_a_rebuild() {
         let mut c = PairContacts::new(2);
-        c.rebuild(vec![[0, 1], [1, 2]], &[10, 11, 12], &[], 3, &[], |_, _| true);
+        c.rebuild(vec![[0, 1], [1, 2]], &[10, 11, 12], 3, &[], None, 3, &[], |_, _| true);
         c.history = vec![1.0, 2.0, 3.0, 4.0];
         c.touched = vec![true, true];
         // The particles were renumbered: 12 is now index 0, 11 index 1, 10 index 2.
-        c.rebuild(vec![[0, 1], [1, 2]], &[12, 11, 10], &[10, 11, 12], 3, &[false, true], |i, j| !(i == 0 && j == 1));
+        c.rebuild(vec![[0, 1], [1, 2]], &[12, 11, 10], 3, &[10, 11, 12], None, 3, &[false, true], |i, j| !(i == 0 && j == 1));
         // (12, 11) does not touch now: dropped. (11, 10) keeps pair 0's history; its
         // orientation flipped (i was 10, is 11 now): the second double changes sign.
         assert_eq!(c.history, vec![0.0, 0.0, 1.0, -2.0]);
         assert_eq!(c.touched, vec![false, true]);
         assert_eq!(c.incidence_start, vec![0, 1, 3, 4]);
         assert_eq!(c.incidence, vec![0, 1, 2, 3]);
+    }
+
+    #[test]
+    fn a_pair_across_a_periodic_side_keeps_the_history_of_the_side_of_its_new_i() {
+        // Particles 0 (ID 1) and 1 (ID 2); images 2 (of 0) and 3 (of 1). The pair was listed
+        // at each particle, against the other's image, each with its own history.
+        let old = |c: &mut PairContacts| {
+            c.rebuild(vec![[0, 3], [1, 2]], &[1, 2, 1, 2], 2, &[], None, 4, &[], |_, _| true);
+            c.history = vec![1.0, 2.0, 3.0, 4.0];
+            c.touched = vec![true, true];
+        };
+        let mut c = PairContacts::new(2);
+        old(&mut c);
+        // Now inside the box as (ID 1, ID 2): ID 1's own history, nothing mirrored.
+        c.rebuild(vec![[0, 1]], &[1, 2], 2, &[1, 2, 1, 2], None, 2, &[false, true], |_, _| true);
+        assert_eq!(c.history, vec![1.0, 2.0]);
+        let mut c = PairContacts::new(2);
+        old(&mut c);
+        // As (ID 2, ID 1): ID 2's own.
+        c.rebuild(vec![[0, 1]], &[2, 1], 2, &[1, 2, 1, 2], None, 2, &[false, true], |_, _| true);
+        assert_eq!(c.history, vec![3.0, 4.0]);
+    }
+
+    #[test]
+    fn renumbered_ids_match_stale_partner_entries_as_liggghts_does() {
+        // IDs 1, 2, 3; (2, 3) touch. delete_atoms removes ID 1 and compresses: 2 → 1, 3 → 2.
+        let mut c = PairContacts::new(2);
+        c.rebuild(vec![[1, 2]], &[1, 2, 3], 3, &[], None, 3, &[], |_, _| true);
+        c.history = vec![1.0, 2.0];
+        c.touched = vec![true];
+        // Holder ID 1 (was 2) names partner 3; holder 2 (was 3) names partner 2. The same
+        // pair, now (1, 2), finds nothing; a new ID 3 touching ID 1 finds ID 1's entry.
+        c.rebuild(vec![[0, 1], [0, 2]], &[1, 2, 3], 3, &[1, 2, 3], Some(&[0, 1, 2]), 3, &[false, true], |_, _| true);
+        assert_eq!(c.history, vec![0.0, 0.0, 1.0, 2.0]);
+        assert_eq!(c.touched, vec![false, true]);
     }
 }

@@ -37,11 +37,19 @@ impl<K> Tally<K> for Recorder {
 pub fn pair_contacts(scene: &Scene, state: &StepState, settings: &Settings) -> Vec<PairRecord> {
     let Some(law) = state.law.as_ref() else { return Vec::new() };
     let p = &scene.particles;
-    let n = p.len();
+    // With periodic sides the pair list indexes the particles and their images (j may be an
+    // image: `Images::particle` gives its particle). The particles are read as they are now,
+    // the images as the last force evaluation left them, as LIGGGHTS' ghosts are read at
+    // output time (their velocities are those before final_integrate).
+    let images = scene.images.as_ref().map(|im| im.with_particles(p));
+    let view = match &images {
+        Some(im) => ParticleView { kind: &im.kind, x: &im.x, v: &im.v, omega: &im.omega, radius: &im.radius, mass: &im.mass },
+        None => ParticleView { kind: &p.kind, x: &p.x, v: &p.v, omega: &p.omega, radius: &p.radius, mass: &p.mass },
+    };
+    let n = view.x.len();
     let mut contacts = state.contacts.clone();
     let (mut f, mut torque) = (vec![[0.0; 3]; n], vec![[0.0; 3]; n]);
     let mut bound = if state.implicit_rolling { vec![0.0; n] } else { Vec::new() };
-    let view = ParticleView { kind: &p.kind, x: &p.x, v: &p.v, omega: &p.omega, radius: &p.radius, mass: &p.mass };
     let mut recorder = Recorder(Vec::new(), law.history_len);
     crate::with_kernel!(law, k => {
         if contacts.constants.len() != contacts.pairs.len() {

@@ -33,6 +33,7 @@ use eepa_law::Vec3;
 
 use crate::console::Output;
 use crate::scene::materials::{MaterialContext, ResolvedGran};
+use crate::scene::periodic::Images;
 use crate::scene::Scene;
 use contacts::PairContacts;
 use energy::Ledger;
@@ -87,6 +88,9 @@ pub struct StepState {
     pub trigger: RebuildTrigger,
     /// Particle IDs by index at the last build (to carry history by ID).
     pub ids_at_build: Vec<u32>,
+    /// After `delete_atoms` renumbered IDs: the ID now of the particle at each index of the
+    /// last build (0: deleted), which the next rebuild's partner lists are held by.
+    pub holders: Option<Vec<u32>>,
     /// Rebuild at the next opportunity (particles added, moved by a command, skin changed).
     pub force_rebuild: bool,
     /// Steps since the last build (LIGGGHTS' `ago`).
@@ -270,6 +274,9 @@ fn rebuild(w: &mut World, when: Sort) -> Result<(), String> {
             w.state.contacts.constants.clear();
         }
     }
+    if let (Some(d), p) = (w.scene.domain.as_ref(), &mut w.scene.particles) {
+        d.pbc(&mut p.x, &mut p.image);
+    }
     let order = match w.scene.domain.as_mut() {
         Some(d) => {
             d.reset(&w.scene.particles.x, &w.scene.meshes);
@@ -303,18 +310,34 @@ fn rebuild(w: &mut World, when: Sort) -> Result<(), String> {
     if sort_due {
         sort_particles(w);
     }
+    let skin = w.settings.skin;
+    // Comm::borders: images of the spheres near periodic sides.
+    w.scene.images = match w.scene.domain.as_ref() {
+        Some(d) if d.any_periodic() => Some(Images::build(d, &w.scene.particles, w.state.cut_neigh_max, skin)?),
+        _ => None,
+    };
     let flip = w.state.law.as_ref().map(|l| l.flip_on_swap()).unwrap_or_default();
     let p = &w.scene.particles;
-    let skin = w.settings.skin;
-    let mut pairs = neighbour::build_pairs(&p.x, &p.radius, skin);
+    // The search runs over the particles and their images (particles first).
+    let (x, r, ids) = match &w.scene.images {
+        Some(im) => (&im.x[..], &im.radius[..], &im.id[..]),
+        None => (&p.x[..], &p.radius[..], &p.id[..]),
+    };
+    let mut pairs = neighbour::build_pairs(x, r, skin);
+    if let Some(im) = &w.scene.images {
+        pairs.retain(|&[i, j]| im.keeps(i as usize, j as usize));
+    }
+    if let Some(d) = w.scene.domain.as_ref() {
+        neighbour::Stencil::new(d.lo, d.hi, w.state.cut_neigh_max).order_partners(&mut pairs, x);
+    }
     if 2.0 * p.max_radius() + skin > w.state.cut_neigh_max {
         if let Some(d) = w.scene.domain.as_ref() {
             let stencil = neighbour::Stencil::new(d.lo, d.hi, w.state.cut_neigh_max);
             let mut touching = 0;
             pairs.retain(|&[i, j]| {
                 let (i, j) = (i as usize, j as usize);
-                let reached = stencil.reaches(&p.x[i], &p.x[j]);
-                if !reached && eepa_law::vector::norm(eepa_law::vector::sub(p.x[i], p.x[j])) < p.radius[i] + p.radius[j] {
+                let reached = stencil.reaches(&x[i], &x[j]);
+                if !reached && eepa_law::vector::norm(eepa_law::vector::sub(x[i], x[j])) < r[i] + r[j] {
                     touching += 1;
                 }
                 reached
@@ -328,16 +351,15 @@ fn rebuild(w: &mut World, when: Sort) -> Result<(), String> {
             }
         }
     }
-    let x = &p.x;
-    let r = &p.radius;
     let touching = |i: usize, j: usize| {
         let d = [x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]];
         let radsum = r[i] + r[j];
         d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < radsum * radsum
     };
     let old_ids = std::mem::take(&mut w.state.ids_at_build);
-    w.state.contacts.rebuild(pairs, &p.id, &old_ids, p.len(), &flip, touching);
-    w.state.ids_at_build = p.id.clone();
+    let holders = w.state.holders.take();
+    w.state.contacts.rebuild(pairs, ids, p.len(), &old_ids, holders.as_deref(), x.len(), &flip, touching);
+    w.state.ids_at_build = ids.to_vec();
     w.state.trigger.store(&p.x, w.state.radii_vary.then_some(&p.radius[..]), skin);
     w.state.ago = 0;
     w.state.builds += 1;
@@ -387,8 +409,23 @@ fn compute_forces(w: &mut World, update: bool) {
         ledger.begin_forces(n);
     }
     if let Some(law) = w.state.law.as_ref() {
-        let crate::scene::particles::Particles { kind, x, v, omega, radius, mass, f, torque, rolling_bound, .. } = &mut w.scene.particles;
-        let view = ParticleView { kind, x, v, omega, radius, mass };
+        let Scene { particles, images, .. } = &mut *w.scene;
+        // With periodic sides the loop runs over the particles and their images, whose sums
+        // then go to their particles.
+        if let Some(im) = images.as_mut() {
+            im.refresh(particles, w.state.radii_vary);
+            im.begin_forces(&particles.f, &particles.torque, &particles.rolling_bound);
+        }
+        let (view, f, torque, rolling_bound) = match images.as_mut() {
+            Some(im) => {
+                let Images { kind, x, v, omega, radius, mass, f, torque, bound, .. } = im;
+                (ParticleView { kind, x, v, omega, radius, mass }, f, torque, bound)
+            }
+            None => {
+                let crate::scene::particles::Particles { kind, x, v, omega, radius, mass, f, torque, rolling_bound, .. } = particles;
+                (ParticleView { kind, x, v, omega, radius, mass }, f, torque, rolling_bound)
+            }
+        };
         let contacts = &mut w.state.contacts;
         let dt = w.settings.dt;
         match w.state.energy.as_deref_mut() {
@@ -407,6 +444,9 @@ fn compute_forces(w: &mut World, update: bool) {
                 }
                 force::pair_forces(&k, view, contacts, f, torque, rolling_bound, dt, update, &mut ())
             }),
+        }
+        if let Some(im) = images.as_ref() {
+            im.fold(&mut particles.f, &mut particles.torque, &mut particles.rolling_bound);
         }
     }
     w.each_fix(update, |f, ctx| f.post_force(ctx));
@@ -434,6 +474,9 @@ pub fn setup_lists(w: &mut World) -> Result<(), String> {
             f.id(),
             f.style()
         ));
+    }
+    if w.state.energy.is_some() && w.scene.domain()?.any_periodic() {
+        return Err("the energy ledger (-energy) does not follow contacts across periodic boundaries: run this deck without -energy".into());
     }
     w.state.warned_unsearched = false;
     w.state.warned_unstable = false;
@@ -485,6 +528,7 @@ fn check_finite(w: &World) -> Result<(), String> {
                 for &e in &c.incidence[c.incidence_start[i] as usize..c.incidence_start[i + 1] as usize] {
                     let k = (e >> 1) as usize;
                     let other = c.pairs[k][1 - (e & 1) as usize] as usize;
+                    let other = w.scene.images.as_ref().map_or(other, |im| im.particle(other));
                     if c.active[k] && (bad(&p.f[other]) || bad(&p.torque[other])) {
                         partners.push(p.id[other].to_string());
                     }

@@ -215,6 +215,24 @@ impl Stencil {
         })
     }
 
+    /// Order each particle's partners as LIGGGHTS' half list (newton off) holds them: by
+    /// the bin of the partner, bins in the stencil's order (z, then y, then x), and within a
+    /// bin by index (NBin::bin_atoms links each bin's atoms in ascending index, images after
+    /// particles). `pairs` is sorted by (i, j); it stays sorted by i. The order is the order
+    /// in which a sphere's contact forces are summed.
+    pub fn order_partners(&self, pairs: &mut [[u32; 2]], x: &[Vec3]) {
+        let bins: Vec<[i64; 3]> = x.iter().map(|p| self.bin(p)).collect();
+        let key = |j: u32| {
+            let b = bins[j as usize];
+            (b[2], b[1], b[0], j)
+        };
+        for run in pairs.chunk_by_mut(|a, b| a[0] == b[0]) {
+            if run.len() > 1 {
+                run.sort_unstable_by_key(|p| key(p[1]));
+            }
+        }
+    }
+
     /// Whether a build from a sphere at `a` searches the bin of `b`.
     pub fn reaches(&self, a: &Vec3, b: &Vec3) -> bool {
         let (ba, bb) = (self.bin(a), self.bin(b));

@@ -191,14 +191,21 @@ fn scan(view: &View) -> (f64, Option<Excess>) {
         }
     };
     let c = view.contacts;
+    // The pair list indexes the particles and, with periodic sides, their images.
+    let (x, r) = match &view.scene.images {
+        Some(im) => (&im.x[..], &im.radius[..]),
+        None => (&p.x[..], &p.radius[..]),
+    };
+    let particle = |k: usize| view.scene.images.as_ref().map_or(k, |im| im.particle(k));
     for (pair, &touched) in c.pairs.iter().zip(&c.touched) {
         let (i, j) = (pair[0] as usize, pair[1] as usize);
-        if !touched || i >= p.len() || j >= p.len() {
+        if !touched || i >= x.len() || j >= x.len() {
             continue;
         }
-        let d = [p.x[i][0] - p.x[j][0], p.x[i][1] - p.x[j][1], p.x[i][2] - p.x[j][2]];
-        let overlap = p.radius[i] + p.radius[j] - (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
-        let radius = p.radius[i].min(p.radius[j]);
+        let d = [x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]];
+        let overlap = r[i] + r[j] - (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+        let radius = r[i].min(r[j]);
+        let j = particle(j);
         seen(MAX_OVERLAP_FRACTION * radius - overlap, &|| Excess { i, partner: Partner::Particle(j), overlap, radius });
     }
     for fix in view.fixes {

@@ -825,6 +825,9 @@ impl Insert {
             for i in 0..p.len() {
                 near.insert(p.x[i], p.radius[i]);
             }
+            for (x, r) in periodic_images(ctx.scene) {
+                near.insert(x, r);
+            }
         }
         // Random positions in the region, within the box (rand_bounds).
         let (rlo, rhi) = region.bounds().ok_or("Impossible to generate random points on region with incomputable bounding box")?;
@@ -917,6 +920,11 @@ impl Insert {
                 for i in 0..p.len() {
                     if nearby(p.x[i]) {
                         near.insert(p.x[i], p.radius[i]);
+                    }
+                }
+                for (x, r) in periodic_images(ctx.scene) {
+                    if nearby(x) {
+                        near.insert(x, r);
                     }
                 }
             }
@@ -1184,6 +1192,12 @@ fn extends_outside(region: &Region, domain: &Domain) -> bool {
     let Some((lo, hi)) = region.bounds() else { return false };
     let inside = |p: Vec3| (0..3).all(|d| p[d] >= domain.lo[d] && p[d] <= domain.hi[d]);
     !inside([lo[0] + SMALL, lo[1] + SMALL, lo[2] + SMALL]) || !inside([hi[0] - SMALL, hi[1] - SMALL, hi[2] - SMALL])
+}
+
+/// The periodic images of the last neighbour build, where the last force evaluation left
+/// them: FixInsert::load_xnear checks new spheres against ghost atoms too.
+fn periodic_images(scene: &crate::scene::Scene) -> impl Iterator<Item = (Vec3, f64)> + '_ {
+    scene.images.iter().flat_map(|im| (im.nlocal..im.len()).map(move |k| (im.x[k], im.radius[k])))
 }
 
 fn has_fixed_side(domain: &Domain) -> bool {
