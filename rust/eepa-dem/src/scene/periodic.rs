@@ -11,7 +11,7 @@
 //! particles first ([`Images::x`] etc.). As in LIGGGHTS with `newton off`, a contact across
 //! a side is evaluated from each of its two particles, each against an image of the other
 //! ([`Images::keeps`]) and with its own history, and each evaluation acts on its particle
-//! only: what the loop sums on an image is dropped ([`Images::fold`]). The two evaluations
+//! only: what the loop sums on an image is dropped ([`Images::end_forces`]). The two evaluations
 //! see positions rounded differently (x_i − (x_j + L) against x_j − (x_i − L)) and so can
 //! differ in their last bits, exactly as LIGGGHTS' do.
 
@@ -161,7 +161,7 @@ impl Images {
 
     /// The particles' sums back into their arrays; the images' are dropped (`newton off`:
     /// no reverse communication, an image's partner gets its force from its own evaluation).
-    pub fn fold(&self, f: &mut [Vec3], torque: &mut [Vec3], bound: &mut [f64]) {
+    pub fn end_forces(&self, f: &mut [Vec3], torque: &mut [Vec3], bound: &mut [f64]) {
         let n = self.nlocal;
         f.copy_from_slice(&self.f[..n]);
         torque.copy_from_slice(&self.torque[..n]);
@@ -219,7 +219,7 @@ mod tests {
         im.f[1] = [3.0, 0.0, 0.0];
         im.f[3] = [-2.0, 0.0, 0.0];
         let (mut f, mut t) = (vec![[0.0; 3]; 2], vec![[0.0; 3]; 2]);
-        im.fold(&mut f, &mut t, &mut []);
+        im.end_forces(&mut f, &mut t, &mut []);
         assert_eq!(f, vec![[1.0; 3], [3.0, 0.0, 0.0]]);
     }
 

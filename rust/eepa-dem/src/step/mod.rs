@@ -446,7 +446,7 @@ fn compute_forces(w: &mut World, update: bool) {
             }),
         }
         if let Some(im) = images.as_ref() {
-            im.fold(&mut particles.f, &mut particles.torque, &mut particles.rolling_bound);
+            im.end_forces(&mut particles.f, &mut particles.torque, &mut particles.rolling_bound);
         }
     }
     w.each_fix(update, |f, ctx| f.post_force(ctx));
