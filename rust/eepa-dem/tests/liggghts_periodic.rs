@@ -140,6 +140,21 @@ fn a_periodic_run_resumed_from_a_restart_gives_the_uninterrupted_bits() {
 }
 
 #[test]
+fn computes_between_runs_after_deleting_atoms_in_a_periodic_box_see_no_stale_images() {
+    // delete_atoms drops the periodic images (LIGGGHTS' ghosts) until the next build: a
+    // per-atom compute evaluated before it must not index the deleted particles.
+    let dir = tempfile::tempdir().unwrap();
+    let deck = format!(
+        "{POUR_HEAD}{POUR_BOX}{POUR_SETTINGS}{}run 6000\ncompute c all contact/atom\ncompute r all reduce sum c_c\n\
+         region top block -0.003 0.003 -0.004 0.004 0.0025 0.016 units box\ndelete_atoms region top\n\
+         print \"contacts after delete: $(c_r)\"\nrun 10\n",
+        pour_fixes()
+    );
+    let screen = run_dem(dir.path(), &deck);
+    assert!(screen.lines().any(|l| l.starts_with("contacts after delete: ")), "{screen}");
+}
+
+#[test]
 fn periodic_set_ups_that_cannot_work_are_refused_with_reasons() {
     let dir = tempfile::tempdir().unwrap();
     // A periodic length (1.1 mm) shorter than a diameter plus the skin (1.2 mm).

@@ -41,6 +41,9 @@ impl Engine {
         }
         let id = self.scene.next_id();
         self.scene.particles.push_default(id, kind as u32, x);
+        // LAMMPS drops its ghost atoms with the atom map (nghost = 0): no periodic images
+        // until the next build.
+        self.scene.images = None;
         self.state.force_rebuild = true;
         self.out.line("Created 1 atoms");
         Ok(())
@@ -121,6 +124,8 @@ impl Engine {
             now.insert(old_ids[old], self.scene.particles.id[k]);
         }
         self.state.holders = Some(held.iter().map(|t| now.get(t).copied().unwrap_or(0)).collect());
+        // As LIGGGHTS: no ghost atoms (periodic images) until the next build.
+        self.scene.images = None;
         self.state.force_rebuild = true;
         self.out.line(&format!("Deleted {} atoms, new total = {n}", before - n));
         Ok(())
