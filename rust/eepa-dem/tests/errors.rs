@@ -336,7 +336,6 @@ fn pair_gran_local_and_dump_local_name_their_errors() {
     fails_with(&format!("{head}{pgl}compute p2 all pair/gran/local\n"), &["in.deck:20: compute:", "only one compute of type pair/local"]);
     fails_with(&format!("{head}compute pgl all pair/gran/local forces\n"), &["in.deck:19:", "illegal/unrecognized keyword 'forces'"]);
     fails_with(&format!("{head}compute pgl all pair/gran/local heatFlux\n"), &["in.deck:19:", "'heatFlux' is not supported"]);
-    fails_with(&format!("{head}compute w all wall/gran/local\n"), &["in.deck:19:", "'wall/gran/local' is not supported"]);
     fails_with(&format!("{head}{pgl}dump d all local 10 pairs.txt c_pgl\n"), &["in.deck:20: dump:", "does not calculate local vector: name a column, c_pgl[k]"]);
     fails_with(&format!("{head}compute e all erotate/sphere\ndump d all local 10 pairs.txt c_e[1]\n"), &["in.deck:20: dump:", "Dump local compute 'e' does not compute local info"]);
     fails_with(&format!("{head}{pgl}dump d all local 10 pairs.txt index x\n"), &["in.deck:20: dump:", "dump local column 'x' is not supported"]);
@@ -425,4 +424,14 @@ fn delete_atoms_names_its_errors() {
     fails_with(&format!("{HEAD}delete_atoms group all compress maybe\n"), &["in.deck:12: delete_atoms:", "expecting 'yes' or 'no' after 'compress'"]);
     fails_with(&format!("{HEAD}delete_atoms group all mol yes\n"), &["in.deck:12: delete_atoms:", "'mol' is not supported"]);
     fails_with(&format!("{HEAD}delete_atoms\n"), &["in.deck:12: delete_atoms:", "expected 'delete_atoms region ID | group ID"]);
+}
+
+#[test]
+fn wall_gran_local_names_its_errors() {
+    fails_with(&format!("{HEAD}{HOOKE}compute wl all wall/gran/local\n"), &["in.deck:19: compute:", "requires a fix of type wall/gran using one or more mesh walls"]);
+    fails_with(
+        &format!("{HEAD}{HOOKE}fix w all wall/gran model hooke/stiffness tangential history primitive type 1 zplane 0\ncompute wl all wall/gran/local\n"),
+        &["in.deck:20: compute:", "requires a fix of type wall/gran using one or more mesh walls"],
+    );
+    fails_with(&format!("{HEAD}{HOOKE}compute wl all wall/gran/local pos bogus\n"), &["in.deck:19: compute:", "illegal/unrecognized keyword 'bogus'"]);
 }

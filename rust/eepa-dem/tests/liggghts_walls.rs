@@ -403,3 +403,46 @@ fn ave_time_mode_vector_matches_liggghts() {
     }
     assert_same_thermo(dir.path(), "ave/time mode vector and array values");
 }
+
+/// `compute wall/gran/local` with every column it has for mesh walls, on the belt-and-ramp
+/// deck: contact point and centre, wall and sphere velocity (the belt's surface_vel), mesh
+/// index, triangle and atom ID, force and torque with their normal and tangential parts, the
+/// shear history, contact area and overlap, re-evaluated at output time as LIGGGHTS'
+/// post_force_pgl does. Every row and value must be LIGGGHTS' (numerically: LIGGGHTS writes
+/// one torque component that is zero as 0 where eepa-dem's kernel has -0).
+#[test]
+fn wall_gran_local_rows_match_liggghts() {
+    const FIELDS: &str = "pos vel id force force_normal force_tangential torque torque_normal torque_tangential history contactArea delta";
+    const NCOL: usize = 38;
+    let deck = |file: &str, local: &str| {
+        let cols: Vec<String> = (1..=NCOL).map(|k| format!("c_wl[{k}]")).collect();
+        belt_deck(file).replace(
+            "thermo_style",
+            &format!(
+                "compute wl all wall/gran/local {FIELDS}\ndump wl all local 100 {local} {}\ndump_modify wl format \"{}\"\nthermo_style",
+                cols.join(" "),
+                vec!["%.17g"; NCOL].join(" ")
+            ),
+        )
+    };
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("plane.stl"), plane_stl(0.004)).unwrap();
+    run_liggghts(dir.path(), &deck("dump.liggghts", "wl.liggghts"));
+    run_dem(dir.path(), &deck("dump.dem", "wl.dem"));
+    let rows = |f: &str| -> Vec<Vec<f64>> {
+        std::fs::read_to_string(dir.path().join(f))
+            .unwrap()
+            .lines()
+            .filter(|l| !l.starts_with("ITEM") && l.split_whitespace().count() == NCOL)
+            .map(|l| l.split_whitespace().map(|w| w.parse().unwrap()).collect())
+            .collect()
+    };
+    let (a, b) = (rows("wl.liggghts"), rows("wl.dem"));
+    println!("wall/gran/local: {} rows of {NCOL} values", a.len());
+    assert!(a.len() >= 20, "too few wall contacts reported: {}", a.len());
+    assert!(a.iter().any(|r| r[12] == 0.0) && a.iter().any(|r| r[12] == 1.0), "both meshes should be reported");
+    assert!(a.iter().any(|r| r[6] != 0.0), "the belt's surface velocity should show");
+    assert_eq!(a, b, "the wall/gran/local rows differ");
+    // Evaluating the compute changes nothing in either run.
+    assert_same_history(dir.path(), "belt and ramp with wall/gran/local");
+}

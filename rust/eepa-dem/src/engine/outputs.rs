@@ -5,6 +5,11 @@ use crate::output::compute::{Compute, ContactAtom, ErotateSphere, PairGranLocal,
 use crate::output::dump::DumpCustom;
 
 impl Engine {
+    /// The wall fix `compute wall/gran/local` reports: LIGGGHTS' last mesh wall/gran fix.
+    pub(super) fn mesh_wall_for_local(&self) -> Option<&crate::step::fixes::wall_gran::WallGran> {
+        self.fixes.iter().rev().filter_map(|f| f.as_any().downcast_ref::<crate::step::fixes::wall_gran::WallGran>()).find(|w| w.is_mesh())
+    }
+
     pub(super) fn compute(&mut self, args: &[String]) -> Result<(), String> {
         if args.len() < 3 {
             return Err("expected 'compute ID group style args...'".into());
@@ -26,18 +31,36 @@ impl Engine {
                 if self.step > 0 {
                     return Err("Compute pair/gran/local: Need to define this compute before first run (LIGGGHTS 3.8 refuses it later)".into());
                 }
-                if self.computes.iter().any(|c| c.as_pair_local().is_some()) {
+                if self.computes.iter().any(|c| c.as_pair_local().is_some_and(|l| !l.wall)) {
                     return Err("Pair gran allows only one compute of type pair/local".into());
                 }
                 Box::new(PairGranLocal::parse(&args[0], groupbit, &args[3..])?)
             }
-            "wall/gran/local" => return Err("compute style 'wall/gran/local' is not supported (pair/gran/local is)".into()),
+            "wall/gran/local" => {
+                // The keywords first, as LIGGGHTS' constructor reads them before it looks
+                // for the wall.
+                let mut c = PairGranLocal::parse(&args[0], groupbit, &args[3..])?;
+                c.wall = true;
+                if self.step > 0 {
+                    return Err("Compute wall/gran/local: Need to define this compute before first run (LIGGGHTS 3.8 refuses it later)".into());
+                }
+                if self.computes.iter().any(|c| c.as_pair_local().is_some_and(|l| l.wall)) {
+                    return Err("Fix wall/gran allows only one compute of type wall/gran/local".into());
+                }
+                if self.mesh_wall_for_local().is_none() {
+                    return Err("Compute wall/gran/local requires a fix of type wall/gran using one or more mesh walls. This fix has to come before the compute in the script".into());
+                }
+                if self.fixes.iter().any(|f| f.as_any().downcast_ref::<crate::step::fixes::wall_gran::WallGran>().is_some_and(|w| !w.is_mesh())) {
+                    self.out.warning("Compute wall/gran/local detected primitive wall, output will only happen for mesh wall - particle pairs");
+                }
+                Box::new(c)
+            }
             "reduce" => {
                 let computes = &self.computes;
                 let cols = |cid: &str| computes.iter().find(|c| c.id() == cid).map(|c| c.peratom_columns());
                 Box::new(Reduce::parse(&args[0], groupbit, &args[3..], &cols)?)
             }
-            other => return Err(format!("compute style '{other}' is not supported (erotate/sphere, contact/atom, property/atom, pair/gran/local, reduce)")),
+            other => return Err(format!("compute style '{other}' is not supported (erotate/sphere, contact/atom, property/atom, pair/gran/local, wall/gran/local, reduce)")),
         };
         self.computes.push(c);
         self.uses_group(format!("compute {}", args[0]), &args[1]);

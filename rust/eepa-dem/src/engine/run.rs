@@ -182,20 +182,27 @@ fn write_dumps(engine: &mut Engine, setup: bool) -> Result<(), String> {
         let mut computed = Vec::new();
         // The touching pairs, evaluated once per snapshot for the local computes.
         let mut pairs = None;
+        let mut walls = None;
         for (cid, col) in engine.dumps[k].compute_columns() {
             let dump = &engine.dumps[k];
             let c = engine.computes.iter().find(|c| c.id() == cid).ok_or_else(|| format!("dump {}: compute '{cid}' does not exist", dump.id))?;
             let local = dump.style == crate::output::dump::DumpStyle::Local;
             match (local, c.as_pair_local()) {
                 (true, Some(pgl)) => {
-                    let records = pairs.get_or_insert_with(|| step::local::pair_contacts(&engine.scene, &engine.state, &engine.settings));
-                    let history = engine.state.law.as_ref().map_or(0, |l| l.history_len);
-                    let columns = pgl.columns(&engine.scene, records, history);
+                    let columns = if pgl.wall {
+                        let wall = engine.mesh_wall_for_local().ok_or_else(|| format!("dump {}: compute {cid}: no mesh wall/gran fix is left", dump.id))?;
+                        let (records, history) = walls.get_or_insert_with(|| step::local::wall_contacts(&engine.scene, wall, engine.settings.dt));
+                        pgl.wall_columns(&engine.scene, records, *history)?
+                    } else {
+                        let records = pairs.get_or_insert_with(|| step::local::pair_contacts(&engine.scene, &engine.state, &engine.settings));
+                        let history = engine.state.law.as_ref().map_or(0, |l| l.history_len);
+                        pgl.columns(&engine.scene, records, history)
+                    };
                     let k = col.ok_or_else(|| format!("dump {}: compute {cid} has {} local columns: name one as c_{cid}[k]", dump.id, columns.len()))?;
                     let column = columns.into_iter().nth(k - 1).ok_or_else(|| format!("dump {}: compute {cid} has no local column {k}", dump.id))?;
                     computed.push(column);
                 }
-                (true, None) => return Err(format!("dump {}: compute {cid} ({}) does not calculate local data (pair/gran/local does)", dump.id, c.style())),
+                (true, None) => return Err(format!("dump {}: compute {cid} ({}) does not calculate local data (pair/gran/local and wall/gran/local do)", dump.id, c.style())),
                 (false, Some(_)) => return Err(format!("dump {}: compute {cid} calculates local data, which 'dump local' writes, not per-atom values", dump.id)),
                 (false, None) => computed.push(c.peratom(&ComputeView { scene: &engine.scene, computes: &engine.computes }, col)?),
             }

@@ -429,6 +429,9 @@ pub struct PairGranLocal {
     pub id: String,
     pub groupbit: u32,
     fields: Vec<LocalField>,
+    /// `compute wall/gran/local`: the same class in LIGGGHTS, over the mesh contacts of the
+    /// last mesh wall/gran fix (`wall_columns`).
+    pub wall: bool,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
@@ -478,7 +481,7 @@ impl PairGranLocal {
         }
         fields.sort();
         fields.dedup();
-        Ok(PairGranLocal { id: id.to_string(), groupbit, fields })
+        Ok(PairGranLocal { id: id.to_string(), groupbit, fields, wall: false })
     }
 
     /// The columns of the pairs `pairs` (by column, each one value per row), `history` values
@@ -567,12 +570,65 @@ impl PairGranLocal {
     }
 }
 
+impl PairGranLocal {
+    /// The columns of the mesh contacts `walls` (ComputePairGranLocal::add_wall_1/2): the
+    /// contact point and the centre, the wall's and the sphere's velocity, the mesh's place in
+    /// the wall fix, the triangle and the sphere's ID, force and torque on the sphere (and
+    /// their parts along the normal from the wall to the sphere and across it), `history`
+    /// history values, contact area (R² − r²)π and overlap R − r, r being the distance from
+    /// the centre to the contact point.
+    pub fn wall_columns(&self, scene: &Scene, walls: &[crate::step::local::WallRecord], history: usize) -> Result<Vec<Vec<f64>>, String> {
+        use eepa_law::vector::{dot, sub};
+        use LocalField::*;
+        let p = &scene.particles;
+        let rows: Vec<&crate::step::local::WallRecord> = walls.iter().filter(|r| p.mask[r.i] & self.groupbit != 0).collect();
+        let mut cols: Vec<Vec<f64>> = Vec::new();
+        let mut push = |values: &mut dyn FnMut(&crate::step::local::WallRecord) -> Vec<f64>, width: usize| {
+            let start = cols.len();
+            cols.extend((0..width).map(|_| Vec::with_capacity(rows.len())));
+            for r in &rows {
+                for (k, v) in values(r).into_iter().enumerate() {
+                    cols[start + k].push(v);
+                }
+            }
+        };
+        // r = R − (−gap); the normal from the wall to the centre, en negated: delta / r.
+        let dist = |r: &crate::step::local::WallRecord| p.radius[r.i] - -r.gap;
+        let normal = |r: &crate::step::local::WallRecord| {
+            let rinv = 1.0 / dist(r);
+            [r.delta[0] * rinv, r.delta[1] * rinv, r.delta[2] * rinv]
+        };
+        let along = |v: Vec3, n: Vec3| {
+            let m = dot(v, n);
+            [n[0] * m, n[1] * m, n[2] * m]
+        };
+        for field in &self.fields {
+            match field {
+                Pos => push(&mut |r| { let x = p.x[r.i]; vec![x[0] + r.delta[0], x[1] + r.delta[1], x[2] + r.delta[2], x[0], x[1], x[2]] }, 6),
+                Vel => push(&mut |r| [r.wall_velocity, p.v[r.i]].concat(), 6),
+                Id => push(&mut |r| vec![r.mesh as f64, r.tri as f64, p.id[r.i] as f64], 3),
+                Force => push(&mut |r| r.force.to_vec(), 3),
+                ForceNormal => push(&mut |r| along(r.force, normal(r)).to_vec(), 3),
+                ForceTangential => push(&mut |r| sub(r.force, along(r.force, normal(r))).to_vec(), 3),
+                Torque => push(&mut |r| r.torque.to_vec(), 3),
+                TorqueNormal => push(&mut |r| along(r.torque, normal(r)).to_vec(), 3),
+                TorqueTangential => push(&mut |r| sub(r.torque, along(r.torque, normal(r))).to_vec(), 3),
+                History => push(&mut |r| r.history.clone(), history),
+                ContactArea => push(&mut |r| { let (rad, d) = (p.radius[r.i], dist(r)); vec![(rad * rad - d * d) * std::f64::consts::PI] }, 1),
+                Delta => push(&mut |r| vec![p.radius[r.i] - (dist(r) * dist(r)).sqrt()], 1),
+                ContactPoint => return Err("compute wall/gran/local: 'contactPoint' is not supported (LIGGGHTS writes it for pairs only; 'pos' holds the wall contact point)".into()),
+            }
+        }
+        Ok(cols)
+    }
+}
+
 impl Compute for PairGranLocal {
     fn id(&self) -> &str {
         &self.id
     }
     fn style(&self) -> &str {
-        "pair/gran/local"
+        if self.wall { "wall/gran/local" } else { "pair/gran/local" }
     }
     fn as_pair_local(&self) -> Option<&PairGranLocal> {
         Some(self)

@@ -30,6 +30,11 @@ pub trait Tally<K> {
     /// Particle i's contact with a wall moving at `wall_velocity` was evaluated.
     #[allow(clippy::too_many_arguments)]
     fn wall(&mut self, kernel: &K, i: usize, itype: u32, kin: &Kinematics, c: &ContactForces, before: f64, history: &[f64], radius: f64, wall_velocity: Vec3, update: bool);
+    /// Particle i's contact with triangle `tri` of a mesh was evaluated: `delta` runs from the
+    /// centre to the nearest point, `gap` is that distance less the radius (`TriContact`).
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn mesh_contact(&mut self, _i: usize, _tri: usize, _delta: Vec3, _gap: f64, _wall_velocity: Vec3, _c: &ContactForces, _history: &[f64]) {}
 }
 
 impl<K> Tally<K> for () {

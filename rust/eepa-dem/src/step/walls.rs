@@ -132,6 +132,7 @@ pub fn mesh_wall<K: ContactKernel, T: Tally<K>>(
         let before = h.first().copied().unwrap_or(0.0);
         let c = kernel.wall(p.kind[i], &kin, p.radius[i], p.omega[i], p.mass[i], dt, h, update);
         tally.wall(kernel, i, p.kind[i], &kin, &c, before, h, p.radius[i], v_wall, update);
+        tally.mesh_contact(i, t, tc.delta, tc.gap, v_wall, &c, h);
         let f_old = p.f[i];
         for d in 0..3 {
             p.f[i][d] += c.force_i[d];

@@ -35,6 +35,11 @@ pub struct WallGran {
 }
 
 impl WallGran {
+    /// Whether the wall is made of meshes (not a primitive).
+    pub fn is_mesh(&self) -> bool {
+        matches!(self.target, WallTarget::Mesh { .. })
+    }
+
     fn stride(&self) -> usize {
         self.laws.first().map_or(1, |l| l.history_len.max(1))
     }
