@@ -67,7 +67,7 @@ impl Engine {
             _ => return Err("expected 'delete_atoms region ID | group ID [compress yes|no]'".into()),
         };
         let p = &self.scene.particles;
-        let mut dlist: Vec<bool> = match style {
+        let dlist: Vec<bool> = match style {
             "region" => {
                 let r = self.scene.region(name).map_err(|_| format!("Could not find delete_atoms region ID '{name}'"))?;
                 p.x.iter().map(|&x| r.contains(x)).collect()
@@ -97,17 +97,8 @@ impl Engine {
             None => self.state.ids_at_build.iter().take(self.state.contacts.nlocal).copied().collect(),
         };
         let mut order: Vec<usize> = (0..before).collect();
-        let (mut i, mut n) = (0, before);
-        while i < n {
-            if dlist[i] {
-                order[i] = order[n - 1];
-                dlist[i] = dlist[n - 1];
-                n -= 1;
-            } else {
-                i += 1;
-            }
-        }
-        order.truncate(n);
+        crate::scene::particles::remove_filling_from_end(&mut order, |k| dlist[k]);
+        let n = order.len();
         let old_ids = self.scene.particles.id.clone();
         self.scene.particles.reorder(&order);
         for f in self.fixes.iter_mut() {

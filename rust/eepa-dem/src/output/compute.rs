@@ -135,24 +135,19 @@ impl Compute for ContactAtom {
         }
         let p = &engine.scene.particles;
         let mut count = vec![0.0; p.len()];
-        let Some(im) = engine.scene.images.as_ref() else {
-            // The half list of a fresh build: i < j, tallied for both when i is in the group.
-            for [i, j] in crate::step::neighbour::build_pairs(&p.x, &p.radius, self.skin) {
-                if p.mask[i as usize] & self.groupbit != 0 {
-                    count[i as usize] += 1.0;
-                    count[j as usize] += 1.0;
-                }
-            }
-            return Ok(count);
-        };
-        // With periodic sides, over the particles and their images: a pair across a side is
+        // The half list of a fresh build, tallied for both when i is in the group. With
+        // periodic sides it runs over the particles and their images: a pair across a side is
         // listed at each of its particles, which counts it (its image's count is dropped).
-        let joint = im.with_particles(p);
-        for [i, j] in crate::step::neighbour::build_pairs(&joint.x, &joint.radius, self.skin) {
+        let joint = engine.scene.images.as_ref().map(|im| im.with_particles(p));
+        let (x, radius, nlocal) = match &joint {
+            Some(im) => (&im.x[..], &im.radius[..], im.nlocal),
+            None => (&p.x[..], &p.radius[..], p.len()),
+        };
+        for [i, j] in crate::step::neighbour::build_pairs(x, radius, self.skin) {
             let (i, j) = (i as usize, j as usize);
-            if joint.keeps(i, j) && p.mask[i] & self.groupbit != 0 {
+            if i < nlocal && p.mask[i] & self.groupbit != 0 {
                 count[i] += 1.0;
-                if j < joint.nlocal {
+                if j < nlocal {
                     count[j] += 1.0;
                 }
             }
@@ -515,24 +510,12 @@ impl PairGranLocal {
             x
         };
         let mut cols: Vec<Vec<f64>> = Vec::new();
-        let mut push = |values: &mut dyn FnMut(&crate::step::local::PairRecord) -> Vec<f64>, width: usize| {
-            let start = cols.len();
-            cols.extend((0..width).map(|_| Vec::with_capacity(rows.len())));
-            for r in &rows {
-                for (k, v) in values(r).into_iter().enumerate() {
-                    cols[start + k].push(v);
-                }
-            }
-        };
+        let mut push = |values: &mut dyn FnMut(&crate::step::local::PairRecord) -> Vec<f64>, width: usize| push_columns(&mut cols, &rows, width, values);
         // The unit normal from i to j and a vector's parts along it and across it.
         let unit = |r: &crate::step::local::PairRecord| {
             let d = sub(x[r.j], x[r.i]);
             let inv = 1. / norm(d);
             [d[0] * inv, d[1] * inv, d[2] * inv]
-        };
-        let along = |v: Vec3, n: Vec3| {
-            let m = dot(v, n);
-            [n[0] * m, n[1] * m, n[2] * m]
         };
         for field in &self.fields {
             match field {
@@ -578,29 +561,17 @@ impl PairGranLocal {
     /// history values, contact area (R² − r²)π and overlap R − r, r being the distance from
     /// the centre to the contact point.
     pub fn wall_columns(&self, scene: &Scene, walls: &[crate::step::local::WallRecord], history: usize) -> Result<Vec<Vec<f64>>, String> {
-        use eepa_law::vector::{dot, sub};
+        use eepa_law::vector::sub;
         use LocalField::*;
         let p = &scene.particles;
         let rows: Vec<&crate::step::local::WallRecord> = walls.iter().filter(|r| p.mask[r.i] & self.groupbit != 0).collect();
         let mut cols: Vec<Vec<f64>> = Vec::new();
-        let mut push = |values: &mut dyn FnMut(&crate::step::local::WallRecord) -> Vec<f64>, width: usize| {
-            let start = cols.len();
-            cols.extend((0..width).map(|_| Vec::with_capacity(rows.len())));
-            for r in &rows {
-                for (k, v) in values(r).into_iter().enumerate() {
-                    cols[start + k].push(v);
-                }
-            }
-        };
+        let mut push = |values: &mut dyn FnMut(&crate::step::local::WallRecord) -> Vec<f64>, width: usize| push_columns(&mut cols, &rows, width, values);
         // r = R − (−gap); the normal from the wall to the centre, en negated: delta / r.
         let dist = |r: &crate::step::local::WallRecord| p.radius[r.i] - -r.gap;
         let normal = |r: &crate::step::local::WallRecord| {
             let rinv = 1.0 / dist(r);
             [r.delta[0] * rinv, r.delta[1] * rinv, r.delta[2] * rinv]
-        };
-        let along = |v: Vec3, n: Vec3| {
-            let m = dot(v, n);
-            [n[0] * m, n[1] * m, n[2] * m]
         };
         for field in &self.fields {
             match field {
@@ -621,6 +592,23 @@ impl PairGranLocal {
         }
         Ok(cols)
     }
+}
+
+/// Append `width` columns to `cols`, filled row by row from `values`.
+fn push_columns<R>(cols: &mut Vec<Vec<f64>>, rows: &[&R], width: usize, values: &mut dyn FnMut(&R) -> Vec<f64>) {
+    let start = cols.len();
+    cols.extend((0..width).map(|_| Vec::with_capacity(rows.len())));
+    for r in rows {
+        for (k, v) in values(r).into_iter().enumerate() {
+            cols[start + k].push(v);
+        }
+    }
+}
+
+/// The part of `v` along the unit vector `n`.
+fn along(v: Vec3, n: Vec3) -> Vec3 {
+    let m = eepa_law::vector::dot(v, n);
+    [n[0] * m, n[1] * m, n[2] * m]
 }
 
 impl Compute for PairGranLocal {

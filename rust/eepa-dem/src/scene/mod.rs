@@ -144,18 +144,7 @@ impl Domain {
         }
         let mut order: Vec<usize> = (0..x.len()).collect();
         for d in 0..3 {
-            let mut i = 0;
-            let mut n = order.len();
-            while i < n {
-                let p = x[order[i]];
-                if p[d] < self.lo[d] || p[d] >= self.hi[d] {
-                    order[i] = order[n - 1];
-                    n -= 1;
-                } else {
-                    i += 1;
-                }
-            }
-            order.truncate(n);
+            particles::remove_filling_from_end(&mut order, |k| x[k][d] < self.lo[d] || x[k][d] >= self.hi[d]);
         }
         Some(order)
     }

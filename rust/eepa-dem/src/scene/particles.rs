@@ -124,6 +124,22 @@ impl Particles {
     }
 }
 
+/// LIGGGHTS' way of removing atoms (Comm::exchange, delete_atoms): each atom that goes is
+/// replaced by the last one, which is then looked at in its place. `order` maps new index →
+/// old index; `gone` is asked about old indices.
+pub fn remove_filling_from_end(order: &mut Vec<usize>, gone: impl Fn(usize) -> bool) {
+    let (mut i, mut n) = (0, order.len());
+    while i < n {
+        if gone(order[i]) {
+            order[i] = order[n - 1];
+            n -= 1;
+        } else {
+            i += 1;
+        }
+    }
+    order.truncate(n);
+}
+
 /// m = 4π/3 R³ ρ, in LIGGGHTS' order of operations (set.cpp, atom_vec_sphere.cpp).
 pub fn sphere_mass(radius: f64, density: f64) -> f64 {
     4.0 * std::f64::consts::PI / 3.0 * radius * radius * radius * density

@@ -327,12 +327,13 @@ fn rebuild(w: &mut World, when: Sort) -> Result<(), String> {
     if let Some(im) = &w.scene.images {
         pairs.retain(|&[i, j]| im.keeps(i as usize, j as usize));
     }
-    if let Some(d) = w.scene.domain.as_ref() {
-        neighbour::Stencil::new(d.lo, d.hi, w.state.cut_neigh_max).order_partners(&mut pairs, x);
+    // LIGGGHTS' bins and stencil, fixed by this run's cutoff.
+    let stencil = w.scene.domain.as_ref().map(|d| neighbour::Stencil::new(d.lo, d.hi, w.state.cut_neigh_max));
+    if let Some(stencil) = &stencil {
+        stencil.order_partners(&mut pairs, x);
     }
     if 2.0 * p.max_radius() + skin > w.state.cut_neigh_max {
-        if let Some(d) = w.scene.domain.as_ref() {
-            let stencil = neighbour::Stencil::new(d.lo, d.hi, w.state.cut_neigh_max);
+        if let Some(stencil) = &stencil {
             let mut touching = 0;
             pairs.retain(|&[i, j]| {
                 let (i, j) = (i as usize, j as usize);
@@ -412,12 +413,10 @@ fn compute_forces(w: &mut World, update: bool) {
         let Scene { particles, images, .. } = &mut *w.scene;
         // With periodic sides the loop runs over the particles and their images, whose sums
         // then go to their particles.
-        if let Some(im) = images.as_mut() {
-            im.refresh(particles, w.state.radii_vary);
-            im.begin_forces(&particles.f, &particles.torque, &particles.rolling_bound);
-        }
         let (view, f, torque, rolling_bound) = match images.as_mut() {
             Some(im) => {
+                im.refresh(particles, w.state.radii_vary);
+                im.begin_forces(&particles.f, &particles.torque, &particles.rolling_bound);
                 let Images { kind, x, v, omega, radius, mass, f, torque, bound, .. } = im;
                 (ParticleView { kind, x, v, omega, radius, mass }, f, torque, bound)
             }
