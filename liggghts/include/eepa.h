@@ -29,7 +29,7 @@ extern "C" {
 
 /* Bumped on every incompatible change of a struct or function below. Callers compare it
  * with eepa_abi_version() at start-up and refuse to run on a mismatch. */
-#define EEPA_ABI_VERSION 3u
+#define EEPA_ABI_VERSION 4u
 
 /* Most history doubles any configuration needs (see eepa_history_size). */
 #define EEPA_MAX_HISTORY 7u
@@ -70,8 +70,10 @@ typedef enum eepa_rolling_model {
     EEPA_ROLLING_CDT = 1,   /* LIGGGHTS `cdt`: mu_r * kn*delta * R*, relative spin, no torsion */
     EEPA_ROLLING_EDEM = 2,  /* the paper's (EDEM's default): mu_r |Fn| R_i along each own spin */
     EEPA_ROLLING_EPSD2 = 3, /* LIGGGHTS `epsd2`: elastic-plastic spring, kr = kt R*^2 */
-    EEPA_ROLLING_EDEM_IMPLICIT = 4 /* `edem/implicit`: no torque; each body's bound share
-                                    * mu_r |Fn| R_i, applied by eepa_implicit_spin_kick */
+    EEPA_ROLLING_EDEM_IMPLICIT = 4, /* `edem/implicit`: no torque; each body's bound share
+                                     * mu_r |Fn| R_i, applied by eepa_implicit_spin_kick */
+    EEPA_ROLLING_EPSD = 5   /* LIGGGHTS `epsd`: elastic-plastic spring, kr = 2.25 kn mu_r^2 R*^2,
+                             * with a dashpot eta_r 2 sqrt(I kr) while the spring holds */
 } eepa_rolling_model;
 
 /* Which normal force bounds the tangential force and the rolling torque. */
@@ -97,7 +99,8 @@ typedef enum eepa_param {
     EEPA_PARAM_TANGENTIAL_MODEL = 11,
     EEPA_PARAM_ROLLING_MODEL = 12,
     EEPA_PARAM_FRICTION_LIMIT = 13,
-    EEPA_PARAM_TANGENTIAL_DAMPING = 14
+    EEPA_PARAM_TANGENTIAL_DAMPING = 14,
+    EEPA_PARAM_ROLLING_VISCOUS_DAMPING = 15
 } eepa_param;
 
 /* Branch of the hysteretic normal law the contact was on after the last call. */
@@ -124,6 +127,7 @@ typedef struct eepa_params {
     int32_t rolling_model;             /* eepa_rolling_model */
     int32_t friction_limit;            /* eepa_friction_limit */
     int32_t tangential_damping;        /* 1: viscous tangential damping while sticking (LIGGGHTS default) */
+    double rolling_viscous_damping;    /* epsd's damping ratio eta_r >= 0 (coefficientRollingViscousDamping) */
 } eepa_params;
 
 /* Doubles of storage eepa_prepared keeps for the validated law. */
@@ -192,6 +196,7 @@ typedef struct eepa_rolling_input {
     double normal_stiffness;  /* kn the normal model set, N/m */
     double tangential_stiffness; /* kt the normal model set, N/m (epsd2) */
     double radius_i, radius_j;/* m; radius_j <= 0 marks a wall */
+    double mass_i, mass_j;    /* kg (epsd's dashpot, > 0 there; mass_j is not read at a wall) */
     double omega_i[3], omega_j[3];
     double dt;
     int32_t update_history;
@@ -227,7 +232,7 @@ int32_t eepa_last_error_param(void);
 int32_t eepa_default_params(eepa_params *out);
 
 /* Validate `params` and fill `out`. Rules: every value finite; k1 > 0; k2 >= k1; kadh >= 0;
- * n > 0; chi >= 0 (0 = n); 0 < e <= 1; ratio > 0; mu, mu_r >= 0; enum values known. A
+ * n > 0; chi >= 0 (0 = n); 0 < e <= 1; ratio > 0; mu, mu_r, eta_r >= 0; enum values known. A
  * broken rule returns EEPA_ERR_INVALID_PARAM, with the field in eepa_last_error_param(). */
 int32_t eepa_prepare(const eepa_params *params, eepa_prepared *out);
 
@@ -252,8 +257,8 @@ int32_t eepa_contact(const eepa_prepared *prepared, const eepa_contact_input *in
                      double *history, eepa_contact_output *out);
 
 /* Rolling torque of the configured rolling model. `history` is the rolling part of the
- * history (3 doubles for epsd2, may be NULL otherwise). At a wall (radius_j <= 0) cdt and
- * epsd2 resist omega_i (pass LIGGGHTS' contact spin there for LIGGGHTS' wall form). */
+ * history (3 doubles for epsd and epsd2, may be NULL otherwise). At a wall (radius_j <= 0)
+ * cdt, epsd and epsd2 resist omega_i (pass LIGGGHTS' contact spin there for LIGGGHTS' wall form). */
 int32_t eepa_rolling_torque(const eepa_prepared *prepared, const eepa_rolling_input *input,
                             double *history, eepa_rolling_output *out);
 

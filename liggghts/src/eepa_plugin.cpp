@@ -84,7 +84,7 @@ void refuse(LAMMPS_NS::LAMMPS *lmp, const char *command, int64_t hash)
     std::ostringstream message;
     message << "eepa plugin: " << command << " with `" << describe(hash)
             << "` is not a registered combination. The plugin registers model eepa with tangential "
-               "off/no_history/history, cohesion off, rolling_friction off/cdt/epsd2/edem/edem/implicit, "
+               "off/no_history/history, cohesion off, rolling_friction off/cdt/epsd/epsd2/edem/edem/implicit, "
                "surface default; and rolling_friction edem and edem/implicit with models hooke, hooke/stiffness, "
                "hertz, edinburgh/stiffness (tangential off/no_history/history, cohesion off, surface default)";
     lmp->error->all(FLERR, message.str().c_str());

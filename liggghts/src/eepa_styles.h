@@ -65,7 +65,7 @@ void register_tangential_variants(Registered &registered)
     register_combination<NORMAL, TANGENTIAL_HISTORY, ROLLING>(registered);
 }
 
-/* `model eepa` with tangential off/no_history/history and rolling off/cdt/epsd2/edem
+/* `model eepa` with tangential off/no_history/history and rolling off/cdt/epsd/epsd2/edem
  * (eepa_register_eepa.cpp). */
 void register_eepa_styles(Registered &registered);
 

@@ -88,6 +88,8 @@ public:
         input.tangential_stiffness = sidata.kt;
         input.radius_i = sidata.radi;
         input.radius_j = sidata.is_wall ? 0.0 : sidata.radj;
+        input.mass_i = sidata.mi;
+        input.mass_j = sidata.is_wall ? 0.0 : sidata.mj;
         const double *omega_j = sidata.is_wall ? no_spin : sidata.omega_j;
         for (int k = 0; k < 3; k++) {
             input.omega_i[k] = sidata.omega_i[k];

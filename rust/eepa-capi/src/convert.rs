@@ -31,6 +31,7 @@ pub fn params_to_c(p: &PairParams) -> eepa_params {
             RollingModel::Cdt => eepa_rolling_model_EEPA_ROLLING_CDT,
             RollingModel::Edem => eepa_rolling_model_EEPA_ROLLING_EDEM,
             RollingModel::Epsd2 => eepa_rolling_model_EEPA_ROLLING_EPSD2,
+            RollingModel::Epsd => eepa_rolling_model_EEPA_ROLLING_EPSD,
             RollingModel::EdemImplicit => eepa_rolling_model_EEPA_ROLLING_EDEM_IMPLICIT,
         } as i32,
         friction_limit: match p.friction_limit {
@@ -39,6 +40,7 @@ pub fn params_to_c(p: &PairParams) -> eepa_params {
             FrictionLimit::Repulsive => eepa_friction_limit_EEPA_FRICTION_REPULSIVE,
         } as i32,
         tangential_damping: p.tangential_damping as i32,
+        rolling_viscous_damping: p.rolling_viscous_damping,
     }
 }
 
@@ -62,6 +64,7 @@ const _: () = {
     assert!(Param::RollingModel as u32 == eepa_param_EEPA_PARAM_ROLLING_MODEL);
     assert!(Param::FrictionLimit as u32 == eepa_param_EEPA_PARAM_FRICTION_LIMIT);
     assert!(Param::TangentialDamping as u32 == eepa_param_EEPA_PARAM_TANGENTIAL_DAMPING);
+    assert!(Param::RollingViscousDamping as u32 == eepa_param_EEPA_PARAM_ROLLING_VISCOUS_DAMPING);
 };
 
 fn params_from_c(c: &eepa_params) -> Result<PairParams, Error> {
@@ -83,7 +86,8 @@ fn params_from_c(c: &eepa_params) -> Result<PairParams, Error> {
         eepa_rolling_model_EEPA_ROLLING_EDEM => RollingModel::Edem,
         eepa_rolling_model_EEPA_ROLLING_EPSD2 => RollingModel::Epsd2,
         eepa_rolling_model_EEPA_ROLLING_EDEM_IMPLICIT => RollingModel::EdemImplicit,
-        _ => return Err(bad_enum(Param::RollingModel, c.rolling_model, "0 (off), 1 (cdt), 2 (edem), 3 (epsd2), 4 (edem/implicit)")),
+        eepa_rolling_model_EEPA_ROLLING_EPSD => RollingModel::Epsd,
+        _ => return Err(bad_enum(Param::RollingModel, c.rolling_model, "0 (off), 1 (cdt), 2 (edem), 3 (epsd2), 4 (edem/implicit), 5 (epsd)")),
     };
     let friction_limit = match c.friction_limit as u32 {
         eepa_friction_limit_EEPA_FRICTION_COULOMB => FrictionLimit::Coulomb,
@@ -108,6 +112,7 @@ fn params_from_c(c: &eepa_params) -> Result<PairParams, Error> {
         tangential_stiffness_ratio: c.tangential_stiffness_ratio,
         friction: c.friction,
         rolling_friction: c.rolling_friction,
+        rolling_viscous_damping: c.rolling_viscous_damping,
         tangential,
         rolling,
         friction_limit,
@@ -180,7 +185,7 @@ fn check_vec(name: &str, v: Vec3) -> Result<(), Error> {
     Ok(())
 }
 
-fn check_positive(name: &str, value: f64) -> Result<(), Error> {
+pub fn check_positive(name: &str, value: f64) -> Result<(), Error> {
     check_finite(name, value)?;
     if value > 0.0 {
         Ok(())
@@ -218,6 +223,8 @@ pub fn check_rolling_input(i: &eepa_rolling_input) -> Result<(), Error> {
     check_finite("input.tangential_stiffness", i.tangential_stiffness)?;
     check_positive("input.radius_i", i.radius_i)?;
     check_finite("input.radius_j", i.radius_j)?;
+    check_finite("input.mass_i", i.mass_i)?;
+    check_finite("input.mass_j", i.mass_j)?;
     check_vec("input.omega_i", i.omega_i)?;
     check_vec("input.omega_j", i.omega_j)?;
     check_finite("input.dt", i.dt)

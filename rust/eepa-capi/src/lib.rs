@@ -46,18 +46,18 @@ const VERSION: &CStr = match CStr::from_bytes_with_nul(concat!("eepa ", env!("CA
 const _: () = assert!(EEPA_MAX_OVERLAP_FRACTION == timestep::MAX_OVERLAP_FRACTION);
 const _: () = assert!(EEPA_MAX_STEP_FRACTION == timestep::MAX_STEP_FRACTION);
 
-// What ABI 3 promises about its structs: a change of the header's structs that keeps
+// What ABI 4 promises about its structs: a change of the header's structs that keeps
 // EEPA_ABI_VERSION fails to compile here (bump it, then update these sizes).
 const _: () = {
     use std::mem::size_of;
-    assert!(EEPA_ABI_VERSION == 3);
-    assert!(size_of::<eepa_params>() == 96);
+    assert!(EEPA_ABI_VERSION == 4);
+    assert!(size_of::<eepa_params>() == 104);
     assert!(size_of::<eepa_prepared>() == 8 + 8 * EEPA_PREPARED_LAW_DOUBLES as usize);
     assert!(size_of::<eepa_normal_input>() == 24);
     assert!(size_of::<eepa_normal_output>() == 72);
     assert!(size_of::<eepa_contact_input>() == 168);
     assert!(size_of::<eepa_contact_output>() == 112);
-    assert!(size_of::<eepa_rolling_input>() == 136);
+    assert!(size_of::<eepa_rolling_input>() == 152);
     assert!(size_of::<eepa_rolling_output>() == 64);
     assert!(size_of::<eepa_timestep_estimate>() == 16);
 };
@@ -238,6 +238,8 @@ pub unsafe extern "C" fn eepa_contact(
             velocity_j: input.velocity_j,
             omega_i: input.omega_i,
             omega_j: input.omega_j,
+            mass_i: input.mass_i,
+            mass_j: input.mass_j,
         };
         let Some(kin) = pair_kinematics(&bodies) else {
             // Apart: no force, and the contact's history ends (LIGGGHTS drops it).
@@ -251,8 +253,7 @@ pub unsafe extern "C" fn eepa_contact(
         };
         let mut scratch = [0.0; EEPA_MAX_HISTORY as usize];
         scratch[..n_history].copy_from_slice(history);
-        let f = law.pair_contact(
-            &kin, &bodies, input.mass_i, input.mass_j, input.dt, &mut scratch[..n_history], input.update_history != 0);
+        let f = law.pair_contact(&kin, &bodies, input.dt, &mut scratch[..n_history], input.update_history != 0);
         let result = eepa_contact_output {
             force_i: f.force_i,
             torque_i: f.torque_i,
@@ -304,18 +305,27 @@ pub unsafe extern "C" fn eepa_rolling_torque(
             radius_i: input.radius_i,
             omega_i: input.omega_i,
             body_j,
+            mass_i: input.mass_i,
+            mass_j: input.mass_j,
             dt: input.dt,
         };
         let update = input.update_history != 0;
-        let torque = if p.rolling == RollingModel::Epsd2 {
+        let (mu_r, eta_r) = (p.rolling_friction, p.rolling_viscous_damping);
+        if p.rolling == RollingModel::Epsd {
+            convert::check_positive("input.mass_i", input.mass_i)?;
+            if !wall {
+                convert::check_positive("input.mass_j", input.mass_j)?;
+            }
+        }
+        let torque = if p.rolling.history().is_empty() {
+            p.rolling.torque(&rolling_input, mu_r, eta_r, &mut [], update)
+        } else {
             let spring = guard::slice_ptr(history, 3, "history")?;
             let mut state = [spring[0], spring[1], spring[2]];
             check_finite("history (rolling spring)", state[0] + state[1] + state[2])?;
-            let t = p.rolling.torque(&rolling_input, p.rolling_friction, &mut state, update);
+            let t = p.rolling.torque(&rolling_input, mu_r, eta_r, &mut state, update);
             spring.copy_from_slice(&state);
             t
-        } else {
-            p.rolling.torque(&rolling_input, p.rolling_friction, &mut [], update)
         };
         *out = eepa_rolling_output { torque_i: torque.torque_i, torque_j: torque.torque_j, bound_i: torque.bound_i, bound_j: torque.bound_j };
         Ok(())

@@ -392,12 +392,14 @@ fn every_normal_model_balances_an_oblique_collision() {
     let hertz = "fix m1 all property/global youngsModulus peratomtype 5e7\nfix m2 all property/global poissonsRatio peratomtype 0.3\n\
                  fix m3 all property/global coefficientRestitution peratomtypepair 1 0.6\nfix m4 all property/global coefficientFriction peratomtypepair 1 0.5\n\
                  fix m5 all property/global coefficientRollingFriction peratomtypepair 1 0.2";
-    let cases: [(&str, &str, &str, f64); 5] = [
+    let hertz_epsd = format!("{hertz}\nfix m6 all property/global coefficientRollingViscousDamping peratomtypepair 1 0.4");
+    let cases: [(&str, &str, &str, f64); 6] = [
         ("eepa", "model eepa tangential history rolling_friction edem", EEPA_ADHESIVE, 1e-6),
         ("eepa n 1.5 chi 1.2", "model eepa tangential history rolling_friction cdt", &eepa_n15, 2e-7),
         ("edinburgh", "model edinburgh/stiffness tangential history rolling_friction edem fixKc on limitForce off", EDINBURGH_ADHESIVE, 1e-6),
         ("hooke", "model hooke/stiffness tangential history rolling_friction epsd2", hooke, 1e-6),
         ("hertz", "model hertz tangential history rolling_friction cdt", hertz, 2e-7),
+        ("hertz epsd", "model hertz tangential history rolling_friction epsd", &hertz_epsd, 2e-7),
     ];
     let mut plastic = HashMap::new();
     for (label, model, materials, dt) in cases {
@@ -419,7 +421,7 @@ fn every_normal_model_balances_an_oblique_collision() {
         assert!(residual < 2e-3 * ke0, "{label}: residual {residual:e} of {ke0:e}");
         assert!(max_abs(&rows, "w_other") < 1e-12 * ke0, "{label}: unattributed work");
         // Damping and plastic dissipation are closed forms of what only dissipates; rolling
-        // (with the epsd2 spring) and friction are remainders, exact up to the step's error.
+        // (with the epsd and epsd2 springs) and friction are remainders, exact up to the step's error.
         for (column, floor) in [("d_damping", 1e-12), ("d_plastic", 1e-12), ("d_rolling", 1e-5), ("d_friction", 1e-5)] {
             let lowest = rows.iter().map(|r| r[column]).fold(f64::INFINITY, f64::min);
             assert!(lowest >= -floor * ke0, "{label}: {column} went down to {lowest:e}");
@@ -430,7 +432,7 @@ fn every_normal_model_balances_an_oblique_collision() {
     // eepa with kT = kn is edinburgh/stiffness for n = 1: the same plastic dissipation.
     assert!(plastic["eepa"] > 0.0 && plastic["eepa n 1.5 chi 1.2"] > 0.0);
     assert!((plastic["eepa"] / plastic["edinburgh"] - 1.0).abs() < 1e-9, "{plastic:?}");
-    assert_eq!((plastic["hooke"], plastic["hertz"]), (0.0, 0.0));
+    assert_eq!((plastic["hooke"], plastic["hertz"], plastic["hertz epsd"]), (0.0, 0.0, 0.0));
 }
 
 #[test]

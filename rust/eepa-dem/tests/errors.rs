@@ -340,7 +340,14 @@ fn pair_gran_local_and_dump_local_name_their_errors() {
     fails_with(&format!("{head}compute e all erotate/sphere\ndump d all local 10 pairs.txt c_e[1]\n"), &["in.deck:20: dump:", "Dump local compute 'e' does not compute local info"]);
     fails_with(&format!("{head}{pgl}dump d all local 10 pairs.txt index x\n"), &["in.deck:20: dump:", "dump local column 'x' is not supported"]);
     fails_with(&format!("{head}{pgl}dump d all custom 10 atoms.txt id c_pgl[1]\n"), &["in.deck:20: dump:", "Dump custom compute 'pgl' does not compute per-atom info"]);
-    fails_with(&format!("{head}{pgl}dump d all local/gran/vtk 10 p*.vtk c_pgl\n"), &["in.deck:20: dump:", "'local/gran/vtk' is not supported"]);
+    // dump local/gran/vtk: the compute's ID (not c_ID), a pair/gran/local compute that writes positions.
+    fails_with(&format!("{head}{pgl}dump d all local/gran/vtk 10 p*.vtk c_pgl\n"), &["in.deck:20: dump:", "requires a valid ID of a compute pair/gran/local", "no compute 'c_pgl'"]);
+    fails_with(&format!("{head}{pgl}dump d all local/gran/vtk 10 p*.vtk pgl\n"), &["in.deck:20: dump:", "that writes the positions", "no 'pos'"]);
+    fails_with(&format!("{head}compute e all erotate/sphere\ndump d all local/gran/vtk 10 p*.vtk e\n"), &["in.deck:20: dump:", "(compute 'e' is erotate/sphere)"]);
+    fails_with(&format!("{head}dump d all local/gran/vtk 10 p*.vtk\n"), &["in.deck:19: dump:", "dump local/gran/vtk requires 6 arguments"]);
+    fails_with(&format!("{head}dump d all local/gran/vtk 10 p*.vtk local_gran\n"), &["in.deck:19: dump:", "dump local/gran is missing arguments"]);
+    fails_with(&format!("{head}compute pgl all pair/gran/local pos\ndump d all local/gran/vtk 10 p*.vtk pgl id\n"), &["in.deck:20: dump:", "Could not find follow-up keyword in local/gran"]);
+    fails_with(&format!("{head}compute pgl all pair/gran/local pos\ndump d all local/gran/vtk 10 p*.vtp pgl\n"), &["in.deck:20: dump:", "legacy .vtk files only"]);
     fails_with(&format!("{head}{pgl}dump d all local 10 pairs.txt c_pgl[4]\nrun 1\n"), &["in.deck:21: run:", "dump d: compute pgl has no local column 4"]);
 }
 
@@ -434,4 +441,26 @@ fn wall_gran_local_names_its_errors() {
         &["in.deck:20: compute:", "requires a fix of type wall/gran using one or more mesh walls"],
     );
     fails_with(&format!("{HEAD}{HOOKE}compute wl all wall/gran/local pos bogus\n"), &["in.deck:19: compute:", "illegal/unrecognized keyword 'bogus'"]);
+}
+
+#[test]
+fn rolling_friction_epsd_names_its_errors() {
+    let materials = "fix m1 all property/global youngsModulus peratomtype 5e6\n\
+        fix m2 all property/global poissonsRatio peratomtype 0.3\n\
+        fix m3 all property/global coefficientRestitution peratomtypepair 1 0.9\n\
+        fix m4 all property/global coefficientFriction peratomtypepair 1 0.5\n\
+        fix m5 all property/global coefficientRollingFriction peratomtypepair 1 0.2\n";
+    let pair = "pair_style gran model hertz tangential history rolling_friction epsd\npair_coeff * *\n";
+    let run = "create_atoms 1 single 0 0 0 units box\nrun 1\n";
+    // The dashpot's coefficient is read when the run sets up (line 20 here).
+    fails_with(
+        &format!("{HEAD}{materials}{pair}{run}"),
+        &["in.deck:20: run:", "rolling_friction model epsd", "property 'coefficientRollingViscousDamping'"],
+    );
+    fails_with(
+        &format!("{HEAD}{materials}fix m6 all property/global coefficientRollingViscousDamping peratomtypepair 1 -0.2\n{pair}{run}"),
+        &["in.deck:21: run:", "coefficientRollingViscousDamping must be a finite number >= 0, got -0.2"],
+    );
+    fails_with(&format!("{HEAD}pair_style gran model hertz tangential history rolling_friction epsd torsionTorque on\n"), &["in.deck:12: pair_style:", "'torsionTorque on' is not supported"]);
+    fails_with(&format!("{HEAD}pair_style gran model hertz tangential history rolling_friction epsd3\n"), &["in.deck:12: pair_style:", "rolling_friction model 'epsd3' is not supported (supported: cdt, epsd, epsd2, edem, edem/implicit, off)"]);
 }

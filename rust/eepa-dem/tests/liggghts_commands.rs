@@ -103,7 +103,8 @@ fn pair_local_deck(fields: &str, ncols: usize, every: u32, file: &str) -> String
     format!(
         "{head}{HERTZ}fix floor all wall/gran model hertz tangential history rolling_friction cdt primitive type 2 zplane 0\n\
          {atoms}compute pgl all pair/gran/local {fields}\nfix grav all gravity 9.81 vector 0 0 -1\nfix integr all nve/sphere\n\
-         dump pairs all local {every} {file} {index}{cols}\ndump_modify pairs format \"{formats}\"\nrun 3000\n",
+         dump pairs all local {every} {file} {index}{cols}\ndump_modify pairs format \"{formats}\"\n\
+         dump vtk all local/gran/vtk {every} {file}_*.vtk pgl\nrun 3000\n",
         head = deck_head(2, -0.01, 0.01),
         cols = columns.join(" "),
     )
@@ -117,6 +118,11 @@ fn pair_gran_local_rows_match_liggghts_bit_for_bit() {
         run_dem(dir.path(), &pair_local_deck(fields, ncols, every, "pairs.dem"));
         let [a, b] = ["pairs.liggghts", "pairs.dem"].map(|f| std::fs::read_to_string(dir.path().join(f)).unwrap());
         assert_eq!(a, b, "dump local of pair/gran/local {fields:?} differs from LIGGGHTS'");
+        // dump local/gran/vtk of the same compute: LIGGGHTS' VTK files, byte for byte (with
+        // contactPoint three points and lines per contact).
+        let files = same_vtk_files(dir.path(), "pairs.liggghts_", "pairs.dem_");
+        let first = std::fs::read_to_string(dir.path().join("pairs.liggghts_0.vtk")).unwrap();
+        assert!(files == 3000 / every as usize + 1 && first.contains("CELL_DATA"), "{fields:?}: {files} VTK files");
         // The dump holds pairs: touching rows at most of its snapshots.
         let rows = a.lines().filter(|l| l.split_whitespace().count() >= ncols).count();
         assert!(rows > 40, "{fields:?}: only {rows} pair rows");
@@ -131,6 +137,7 @@ fn pair_gran_local_rows_match_liggghts_bit_for_bit() {
 fn thermo_keywords_and_run_progress_functions_match_liggghts() {
     let deck = pair_local_deck("", 25, 500, "unused")
         .replace("compute pgl all pair/gran/local \n", "")
+        .replace("dump vtk all local/gran/vtk 500 unused_*.vtk pgl\n", "")
         .replace("dump pairs all local 500 unused ", "variable r equal ramp(1,3)\nvariable w equal swiggle(0.5,0.2,0.0004)+cwiggle(0,0.1,0.0007)+vdisplace(1,2)\n#")
         .replace("dump_modify pairs", "#")
         .replace(

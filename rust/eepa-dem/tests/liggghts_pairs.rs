@@ -95,6 +95,43 @@ fn hertz_matches_liggghts() {
     );
 }
 
+/// `rolling_friction epsd`: the rolling spring kr = 2.25 kn μr² R*² with its dashpot while the
+/// spring holds (the first sphere spins at 10 rad/s: the spring caps within the contact).
+#[test]
+fn hertz_epsd_matches_liggghts() {
+    compare(
+        "hertz, history, epsd",
+        "model hertz tangential history rolling_friction epsd",
+        "fix m1 all property/global youngsModulus peratomtype 5e7\n\
+         fix m2 all property/global poissonsRatio peratomtype 0.3\n\
+         fix m3 all property/global coefficientRestitution peratomtypepair 1 0.6\n\
+         fix m4 all property/global coefficientFriction peratomtypepair 1 0.5\n\
+         fix m5 all property/global coefficientRollingFriction peratomtypepair 1 0.2\n\
+         fix m6 all property/global coefficientRollingViscousDamping peratomtypepair 1 0.3",
+        3000,
+        2e-7,
+    );
+}
+
+/// `epsd` on hooke/stiffness (a constant kn) with a large μr, so the spring holds longer and
+/// the dashpot acts through most of the contact.
+#[test]
+fn hooke_stiffness_epsd_matches_liggghts() {
+    compare(
+        "hooke/stiffness, history, epsd",
+        "model hooke/stiffness tangential history rolling_friction epsd",
+        "fix m1 all property/global kn peratomtypepair 1 2000\n\
+         fix m2 all property/global kt peratomtypepair 1 800\n\
+         fix m3 all property/global gamman peratomtypepair 1 2000\n\
+         fix m4 all property/global gammat peratomtypepair 1 1000\n\
+         fix m5 all property/global coefficientFriction peratomtypepair 1 0.4\n\
+         fix m6 all property/global coefficientRollingFriction peratomtypepair 1 0.9\n\
+         fix m7 all property/global coefficientRollingViscousDamping peratomtypepair 1 0.7",
+        3000,
+        1e-6,
+    );
+}
+
 #[test]
 fn hertz_no_history_matches_liggghts() {
     compare(

@@ -15,6 +15,11 @@ use common::*;
 
 const FULL: &str = "%d %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g";
 
+/// A file's text, empty if it does not exist.
+fn text_if(path: &std::path::Path) -> String {
+    std::fs::read_to_string(path).unwrap_or_default()
+}
+
 /// Thermo and the dumps every `every` steps into `file` (+ `.img`, `.c`, `.pl`).
 fn outputs(file: &str, every: u32) -> String {
     let pl: Vec<String> = (1..=12).map(|k| format!("c_pl[{k}]")).collect();
@@ -23,7 +28,7 @@ fn outputs(file: &str, every: u32) -> String {
          dump i all custom {every} {file}.img id xu yu zu ix iy iz\ndump_modify i format \"%d %.17g %.17g %.17g %d %d %d\"\n\
          compute c all contact/atom\ndump c all custom {every} {file}.c id c_c\n\
          compute pl all pair/gran/local pos id force\ndump pl all local {every} {file}.pl {}\n\
-         dump_modify pl format \"{}\"\n\
+         dump_modify pl format \"{}\"\ndump pv all local/gran/vtk {every} {file}_pv*.vtk pl\n\
          thermo_style custom step atoms ke\nthermo 1000\nthermo_modify format float %.17g\n",
         pl.join(" "),
         vec!["%.17g"; 12].join(" ")
@@ -99,6 +104,11 @@ fn assert_identical(dir: &std::path::Path, label: &str) {
     println!("{label}: {} pair/gran/local rows, {across} across a periodic side", a.lines().filter(|l| !l.starts_with("ITEM") && l.split_whitespace().count() == 12).count());
     assert!(across > 0, "{label}: no contact across a periodic side was reported");
     assert!(a == b, "{label}: the pair/gran/local dumps differ");
+    // The same rows as LIGGGHTS' VTK contact files, byte for byte.
+    let vtk = same_vtk_files(dir, "dump.liggghts_pv", "dump.dem_pv");
+    let with_contacts = (0..=100_000).step_by(100).filter(|k| text_if(&dir.join(format!("dump.liggghts_pv{k}.vtk"))).contains("CELL_DATA")).count();
+    println!("{label}: {vtk} local/gran/vtk files identical, {with_contacts} with contacts");
+    assert!(with_contacts > 0, "{label}: no contacts in the local/gran/vtk files");
     // Thermo rows (step, atoms, kinetic energy), wherever insertion messages break the table.
     let rows = |f: &str| {
         text(f).lines().filter(|l| l.split_whitespace().count() == 3 && l.split_whitespace().all(|w| w.parse::<f64>().is_ok())).map(String::from).collect::<Vec<_>>()

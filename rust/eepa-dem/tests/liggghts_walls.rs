@@ -45,6 +45,29 @@ fn sphere_thrown_at_a_zcylinder_matches_liggghts() {
     );
 }
 
+/// `rolling_friction epsd` at a primitive wall and between particles: two spheres dropped
+/// spinning on a `zplane` (inertia 1.4 m R² at the wall), the second one landing on the first.
+#[test]
+fn spinning_spheres_on_a_zplane_with_epsd_match_liggghts() {
+    let deck = |file: &str| {
+        format!(
+            "{head}{materials}fix m6 all property/global coefficientRollingViscousDamping peratomtypepair 2 0.3 0.5 0.5 0.8\n\
+             fix wall all wall/gran model hertz tangential history rolling_friction epsd primitive type 2 zplane 0.0\n\
+             create_atoms 1 single 0 0 0.00052 units box\nset atom 1 diameter 0.001 density 2500 vx 0.05 omegay 80 omegaz 5\n\
+             create_atoms 1 single 0.0003 0.0001 0.0016 units box\nset atom 2 diameter 0.001 density 2500 vz -0.1 omegax 40\n\
+             fix grav all gravity 9.81 vector 0 0 -1\nfix integr all nve/sphere\n{dump}\
+             thermo 200\nthermo_modify format float %.17g\nrun 6000\n",
+            head = deck_head(2, -0.01, 0.01),
+            materials = HERTZ.replace("rolling_friction cdt", "rolling_friction epsd"),
+            dump = dump_lines(file),
+        )
+    };
+    let dir = tempfile::tempdir().unwrap();
+    run_liggghts(dir.path(), &deck("dump.liggghts"));
+    run_dem(dir.path(), &deck("dump.dem"));
+    assert_same_history(dir.path(), "hertz zplane, epsd");
+}
+
 /// A 2-triangle square, diagonal from (-a, -a) to (a, a).
 fn plane_stl(a: f64) -> String {
     format!(
@@ -408,8 +431,8 @@ fn ave_time_mode_vector_matches_liggghts() {
 /// deck: contact point and centre, wall and sphere velocity (the belt's surface_vel), mesh
 /// index, triangle and atom ID, force and torque with their normal and tangential parts, the
 /// shear history, contact area and overlap, re-evaluated at output time as LIGGGHTS'
-/// post_force_pgl does. Every row and value must be LIGGGHTS' (numerically: LIGGGHTS writes
-/// one torque component that is zero as 0 where eepa-dem's kernel has -0).
+/// post_force_pgl does. Every row must be LIGGGHTS' text, and so must the same rows written
+/// by `dump local/gran/vtk`.
 #[test]
 fn wall_gran_local_rows_match_liggghts() {
     const FIELDS: &str = "pos vel id force force_normal force_tangential torque torque_normal torque_tangential history contactArea delta";
@@ -419,7 +442,8 @@ fn wall_gran_local_rows_match_liggghts() {
         belt_deck(file).replace(
             "thermo_style",
             &format!(
-                "compute wl all wall/gran/local {FIELDS}\ndump wl all local 100 {local} {}\ndump_modify wl format \"{}\"\nthermo_style",
+                "compute wl all wall/gran/local {FIELDS}\ndump wl all local 100 {local} {}\ndump_modify wl format \"{}\"\n\
+                 dump wv all local/gran/vtk 100 {local}_*.vtk wl\nthermo_style",
                 cols.join(" "),
                 vec!["%.17g"; NCOL].join(" ")
             ),
@@ -443,6 +467,12 @@ fn wall_gran_local_rows_match_liggghts() {
     assert!(a.iter().any(|r| r[12] == 0.0) && a.iter().any(|r| r[12] == 1.0), "both meshes should be reported");
     assert!(a.iter().any(|r| r[6] != 0.0), "the belt's surface velocity should show");
     assert_eq!(a, b, "the wall/gran/local rows differ");
+    // To the byte, zeros' signs included (LIGGGHTS' walls add into zeroed sums: no −0).
+    let text = |f: &str| std::fs::read_to_string(dir.path().join(f)).unwrap();
+    assert!(text("wl.liggghts") == text("wl.dem"), "the wall/gran/local dumps differ in their text");
+    // `dump local/gran/vtk` of the wall compute: LIGGGHTS' files, byte for byte.
+    let files = same_vtk_files(dir.path(), "wl.liggghts_", "wl.dem_");
+    println!("wall/gran/local: {files} local/gran/vtk files identical");
     // Evaluating the compute changes nothing in either run.
     assert_same_history(dir.path(), "belt and ramp with wall/gran/local");
 }

@@ -77,6 +77,8 @@ fn full_contact(c: &mut Criterion) {
                     velocity_j: [0.0, 0.01, -0.004],
                     omega_i: [3.0, -1.0, 0.5],
                     omega_j: [-2.0, 0.0, 1.0],
+                    mass_i: mass,
+                    mass_j: mass,
                 };
                 (bodies, [max_overlap, 1e-7, -2e-7, 0.0])
             })

@@ -41,6 +41,10 @@ pub struct Bodies {
     pub velocity_j: Vec3,
     pub omega_i: Vec3,
     pub omega_j: Vec3,
+    /// kg (the `epsd` rolling dashpot's inertia; the normal models take m* from the pair's
+    /// constants).
+    pub mass_i: f64,
+    pub mass_j: f64,
 }
 
 /// Kinematics of two spheres whose centres are `bodies.delta` apart, or `None` when they do
@@ -231,6 +235,8 @@ pub struct SubModels {
     pub friction: f64,
     /// μr, the rolling friction coefficient (`coefficientRollingFriction`).
     pub rolling_friction: f64,
+    /// ηr, the rolling viscous damping ratio (`coefficientRollingViscousDamping`, `epsd`).
+    pub rolling_viscous_damping: f64,
 }
 
 /// The tangential force, bounded by μ |sidata.Fn|. `history` is the sub-models' share.
@@ -276,17 +282,19 @@ pub fn finish_pair(
         radius_i: b.radius_i,
         omega_i: b.omega_i,
         body_j: Some((b.radius_j, b.omega_j)),
+        mass_i: b.mass_i,
+        mass_j: b.mass_j,
         dt,
     };
     let spring = &mut history[sub.tangential.history().len()..];
-    let rolling = sub.rolling.torque(&input, sub.rolling_friction, spring, update);
+    let rolling = sub.rolling.torque(&input, sub.rolling_friction, sub.rolling_viscous_damping, spring, update);
     let cohesion = sub.cohesion.pair_force(kin.distance, b.radius_i, b.radius_j);
     assemble(kin, normal, cohesion, tangential, rolling)
 }
 
-/// The tangential force and rolling torque of a sphere (radius `radius`, spin `omega`) at a
-/// wall, on top of `normal` (area ratio 1, as for primitive and mesh walls in LIGGGHTS 3.8).
-/// `torque_j` of the result is zero.
+/// The tangential force and rolling torque of a sphere (radius `radius`, spin `omega`, mass
+/// `mass`) at a wall, on top of `normal` (area ratio 1, as for primitive and mesh walls in
+/// LIGGGHTS 3.8). `torque_j` of the result is zero.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 pub fn finish_wall(
@@ -295,6 +303,7 @@ pub fn finish_wall(
     kin: &Kinematics,
     radius: f64,
     omega: Vec3,
+    mass: f64,
     dt: f64,
     history: &mut [f64],
     update: bool,
@@ -312,12 +321,20 @@ pub fn finish_wall(
         radius_i: radius,
         omega_i: omega,
         body_j: None,
+        mass_i: mass,
+        mass_j: 0.0,
         dt,
     };
     let spring = &mut history[sub.tangential.history().len()..];
-    let rolling = sub.rolling.torque(&input, sub.rolling_friction, spring, update);
+    let rolling = sub.rolling.torque(&input, sub.rolling_friction, sub.rolling_viscous_damping, spring, update);
     let cohesion = sub.cohesion.wall_force(kin.distance, radius);
     let mut forces = assemble(kin, normal, cohesion, tangential, rolling);
+    // LIGGGHTS' wall sub-models add their parts into a zeroed ForceData (`+=` onto +0), so a
+    // component that comes out −0 is +0 there; adding +0 changes nothing else.
+    for k in 0..3 {
+        forces.force_i[k] += 0.0;
+        forces.torque_i[k] += 0.0;
+    }
     forces.torque_j = [0.0; 3];
     forces
 }
@@ -362,7 +379,7 @@ pub fn wall<N: NormalModel>(
     let constants = model.pair_constants(mass, radius);
     let (normal_history, rest) = history.split_at_mut(N::HISTORY.len());
     let normal = model.normal(kin.overlap, kin.normal_velocity, &constants, normal_history, update);
-    finish_wall(sub, &normal, kin, radius, omega, dt, rest, update)
+    finish_wall(sub, &normal, kin, radius, omega, mass, dt, rest, update)
 }
 
 /// A tangential sub-model as a type: an engine that fixes it for a run builds
@@ -387,7 +404,7 @@ macro_rules! kinds {
     )*};
 }
 kinds!(TangentialKind, TangentialModel, TangentialOff => Off, TangentialHistory => History, TangentialNoHistory => NoHistory);
-kinds!(RollingKind, RollingModel, RollingOff => Off, RollingCdt => Cdt, RollingEdem => Edem, RollingEpsd2 => Epsd2, RollingEdemImplicit => EdemImplicit);
+kinds!(RollingKind, RollingModel, RollingOff => Off, RollingCdt => Cdt, RollingEdem => Edem, RollingEpsd2 => Epsd2, RollingEpsd => Epsd, RollingEdemImplicit => EdemImplicit);
 
 #[cfg(test)]
 mod tests {
@@ -430,6 +447,8 @@ mod tests {
             velocity_j: [0.0; 3],
             omega_i: [0.0; 3],
             omega_j: [0.0; 3],
+            mass_i: 1e-6,
+            mass_j: 1e-6,
         };
         assert!(pair_kinematics(&b).is_none());
         assert!(pair_kinematics(&Bodies { delta: [0.0; 3], ..b }).is_none());

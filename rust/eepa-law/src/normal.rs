@@ -423,6 +423,7 @@ impl Law {
             cohesion: crate::contact::Cohesion::Off,
             friction: p.friction,
             rolling_friction: p.rolling_friction,
+            rolling_viscous_damping: p.rolling_viscous_damping,
         }
     }
 
@@ -436,17 +437,8 @@ impl Law {
     /// run time: for single calls (the C ABI). Loops over many contacts call
     /// [`contact::pair`] with an [`EepaNormal`] of a fixed exponent type. `history` holds
     /// [`Law::layout`]`.len()` doubles (zeros for a new contact).
-    #[allow(clippy::too_many_arguments)]
-    pub fn pair_contact(
-        &self,
-        kin: &Kinematics,
-        bodies: &Bodies,
-        mass_i: f64,
-        mass_j: f64,
-        dt: f64,
-        history: &mut [f64],
-        update: bool,
-    ) -> ContactForces {
+    pub fn pair_contact(&self, kin: &Kinematics, bodies: &Bodies, dt: f64, history: &mut [f64], update: bool) -> ContactForces {
+        let (mass_i, mass_j) = (bodies.mass_i, bodies.mass_j);
         let effective_mass = mass_i * mass_j / (mass_i + mass_j);
         let effective_radius = effective_radius(bodies.radius_i, Some(bodies.radius_j));
         let sub = self.sub_models();

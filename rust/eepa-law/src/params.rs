@@ -47,6 +47,9 @@ pub enum RollingModel {
     Edem,
     /// LIGGGHTS `rolling_friction epsd2`: elastic–plastic spring kr = kt·R*², limit μr·|Fn|·R*.
     Epsd2,
+    /// LIGGGHTS `rolling_friction epsd`: elastic–plastic spring kr = 2.25 kn μr² R*², limit
+    /// μr·|Fn|·R*, with a viscous dashpot ηr·2·sqrt(I kr) while the spring holds.
+    Epsd,
     /// `rolling_friction edem/implicit`: EDEM's torque treated as a set-valued law per sphere.
     /// A contact adds μr·|Fn|·R_i to each body's bound C (no torque); the spin update then
     /// stops the spin exactly if the step's other torques leave |ω*| ≤ dt/2·C/I, else takes
@@ -84,6 +87,8 @@ pub struct PairParams {
     pub friction: f64,
     /// Rolling friction coefficient μr.
     pub rolling_friction: f64,
+    /// Rolling viscous damping ratio ηr (`coefficientRollingViscousDamping`, `epsd` only).
+    pub rolling_viscous_damping: f64,
     pub tangential: TangentialModel,
     pub rolling: RollingModel,
     pub friction_limit: FrictionLimit,
@@ -114,6 +119,7 @@ impl Default for PairParams {
             tangential_stiffness_ratio: 2.0 / 7.0,
             friction: 0.7,
             rolling_friction: 0.85,
+            rolling_viscous_damping: 0.0,
             tangential: TangentialModel::History,
             rolling: RollingModel::Edem,
             friction_limit: FrictionLimit::Coulomb,
@@ -142,6 +148,7 @@ pub enum Param {
     RollingModel = 12,
     FrictionLimit = 13,
     TangentialDamping = 14,
+    RollingViscousDamping = 15,
 }
 
 impl Param {
@@ -162,6 +169,7 @@ impl Param {
             Param::RollingModel => "rolling_model",
             Param::FrictionLimit => "friction_limit",
             Param::TangentialDamping => "tangential_damping",
+            Param::RollingViscousDamping => "rolling_viscous_damping",
         }
     }
 }
@@ -312,6 +320,8 @@ impl PairParams {
         check(Param::TangentialStiffnessRatio, ratio, ratio > 0.0, "must be > 0 (kT / k1)")?;
         check(Param::Friction, self.friction, self.friction >= 0.0, "must be >= 0")?;
         check(Param::RollingFriction, self.rolling_friction, self.rolling_friction >= 0.0, "must be >= 0")?;
+        let eta = self.rolling_viscous_damping;
+        check(Param::RollingViscousDamping, eta, eta >= 0.0, "must be >= 0")?;
         Ok(Law { params: *self, normal })
     }
 }

@@ -1,4 +1,4 @@
-//! Rolling friction: LIGGGHTS' `cdt` and `epsd2`, and the constant directional torque of
+//! Rolling friction: LIGGGHTS' `cdt`, `epsd` and `epsd2`, and the constant directional torque of
 //! EDEM that the paper used, explicit (`edem`) or implicit (`edem/implicit`). Each returns the
 //! torques on body i and body j, N m; the implicit form returns each body's share of its
 //! rolling bound instead, which [`implicit_spin_kick`] applies in the spin update.
@@ -10,7 +10,7 @@ use crate::model::HistoryValue;
 use crate::params::RollingModel;
 use crate::vector::{norm, remove_normal, scale, Vec3};
 
-/// `epsd2`'s spring torque: a vector about the contact, so it changes sign seen from the
+/// `epsd`'s and `epsd2`'s spring torque: a vector about the contact, so it changes sign seen from the
 /// other body.
 const SPRING: [HistoryValue; 3] = [
     HistoryValue { label: c"rolling_torque_x [N m]", flips_on_swap: true },
@@ -30,7 +30,7 @@ pub struct RollingInput {
     pub overlap: f64,
     /// The normal force the model bounds its torque by (sidata.Fn), N.
     pub normal_force: f64,
-    /// kn, N/m (`cdt`).
+    /// kn, N/m (`cdt`; `epsd`: kr = 2.25 kn μr² R*²).
     pub normal_stiffness: f64,
     /// kt, N/m (`epsd2`: kr = kt R*²).
     pub tangential_stiffness: f64,
@@ -41,39 +41,49 @@ pub struct RollingInput {
     pub omega_i: Vec3,
     /// Rj and ωj; `None` at a wall.
     pub body_j: Option<(f64, Vec3)>,
-    /// Time step, s (`epsd2`).
+    /// mi and mj, kg (`epsd`'s dashpot; mj is not read at a wall).
+    pub mass_i: f64,
+    pub mass_j: f64,
+    /// Time step, s (`epsd`, `epsd2`).
     pub dt: f64,
 }
 
 impl RollingModel {
-    /// The model's history doubles: the spring torque for `epsd2`, none otherwise.
+    /// The model's history doubles: the spring torque for `epsd` and `epsd2`, none otherwise.
     pub const fn history(self) -> &'static [HistoryValue] {
         match self {
-            RollingModel::Epsd2 => &SPRING,
+            RollingModel::Epsd | RollingModel::Epsd2 => &SPRING,
             RollingModel::Off | RollingModel::Cdt | RollingModel::Edem | RollingModel::EdemImplicit => &[],
         }
     }
 
-    /// Energy the rolling spring stores, J: |M|² / (2 kr) with kr = kt R*² for `epsd2`
-    /// (`history` is the model's share), nothing for the purely dissipative models.
-    pub fn stored_energy(self, tangential_stiffness: f64, effective_radius: f64, history: &[f64]) -> f64 {
-        if self != RollingModel::Epsd2 {
-            return 0.0;
-        }
-        let kr = tangential_stiffness * effective_radius * effective_radius;
-        if kr > 0.0 {
-            spring_energy(1.0 / kr, [history[0], history[1], history[2]])
-        } else {
-            0.0
+    /// The rolling spring's stiffness kr, N m/rad: kt R*² for `epsd2`, 2.25 kn μr² R*² for
+    /// `epsd` (in LIGGGHTS' order of operations); `None` for the models without a spring.
+    #[inline(always)]
+    pub fn spring_stiffness(self, normal_stiffness: f64, tangential_stiffness: f64, effective_radius: f64, rolling_friction: f64) -> Option<f64> {
+        match self {
+            RollingModel::Epsd2 => Some(tangential_stiffness * effective_radius * effective_radius),
+            RollingModel::Epsd => Some(epsd_stiffness(normal_stiffness, effective_radius, rolling_friction)),
+            RollingModel::Off | RollingModel::Cdt | RollingModel::Edem | RollingModel::EdemImplicit => None,
         }
     }
 
-    /// The torques of this model with coefficient μr = `rolling_friction` at one contact.
-    /// `spring` is the model's share of the history (3 doubles for `epsd2`); `update` false
+    /// Energy the rolling spring stores, J: |M|² / (2 kr) with kr from [`Self::spring_stiffness`]
+    /// (`history` is the model's share), nothing for the purely dissipative models.
+    pub fn stored_energy(self, normal_stiffness: f64, tangential_stiffness: f64, effective_radius: f64, rolling_friction: f64, history: &[f64]) -> f64 {
+        match self.spring_stiffness(normal_stiffness, tangential_stiffness, effective_radius, rolling_friction) {
+            Some(kr) if kr > 0.0 => spring_energy(1.0 / kr, [history[0], history[1], history[2]]),
+            _ => 0.0,
+        }
+    }
+
+    /// The torques of this model with coefficient μr = `rolling_friction` (and, for `epsd`,
+    /// damping ratio ηr = `viscous_damping`) at one contact. `spring` is the model's share of
+    /// the history (3 doubles for `epsd` and `epsd2`); `update` false
     /// evaluates without advancing it. At a wall (`input.body_j` is `None`) `cdt` computes in
     /// the order of LIGGGHTS' wall code, so that both engines round alike.
     #[inline(always)]
-    pub fn torque(self, input: &RollingInput, rolling_friction: f64, spring: &mut [f64], update: bool) -> RollingTorque {
+    pub fn torque(self, input: &RollingInput, rolling_friction: f64, viscous_damping: f64, spring: &mut [f64], update: bool) -> RollingTorque {
         let i = input;
         match self {
             RollingModel::Off => RollingTorque::default(),
@@ -97,8 +107,32 @@ impl RollingModel {
                     update,
                 )
             }
+            RollingModel::Epsd => {
+                let spring: &mut Vec3 = (&mut spring[..3]).try_into().expect("history holds the spring");
+                let inertia = match i.body_j {
+                    Some((radius_j, _)) => pair_rolling_inertia(i.mass_i, i.radius_i, i.mass_j, radius_j),
+                    None => 1.4 * i.mass_i * i.effective_radius * i.effective_radius,
+                };
+                let kr = epsd_stiffness(i.normal_stiffness, i.effective_radius, rolling_friction);
+                let limit = i.normal_force.abs() * i.effective_radius * rolling_friction;
+                epsd(spring, i.en, i.spin, kr, limit, viscous_damping, inertia, i.dt, update)
+            }
         }
     }
+}
+
+/// `epsd`'s spring stiffness kr = 2.25 kn μr² R*², N m/rad, in LIGGGHTS' order.
+#[inline(always)]
+fn epsd_stiffness(normal_stiffness: f64, effective_radius: f64, rolling_friction: f64) -> f64 {
+    2.25 * normal_stiffness * rolling_friction * rolling_friction * effective_radius * effective_radius
+}
+
+/// `epsd`'s rolling inertia of a pair (rolling_model_epsd.h, spheres, 3D):
+/// 1.4 Ii Ij / (Ii + Ij) with Ii = mi Ri², in LIGGGHTS' order of operations.
+#[inline(always)]
+pub fn pair_rolling_inertia(mass_i: f64, radius_i: f64, mass_j: f64, radius_j: f64) -> f64 {
+    let (inertia_i, inertia_j) = (mass_i * radius_i * radius_i, mass_j * radius_j * radius_j);
+    1.4 * inertia_i * inertia_j / (inertia_i + inertia_j)
 }
 
 /// Torques on the two bodies, and (implicit models only) each body's share of its rolling
@@ -267,6 +301,42 @@ pub fn epsd2(
     RollingTorque::opposed(r)
 }
 
+/// `rolling_friction epsd` (rolling_model_epsd.h, torsion torque off): a rotational spring
+/// `kr` driven by the tangential part of the relative spin, capped at `limit` = μr |Fn| R*;
+/// while the spring holds, a dashpot ηr · 2 sqrt(I kr) on the same spin adds to it (not
+/// stored). `spring` (history, N m) holds the spring torque.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub fn epsd(
+    spring: &mut Vec3,
+    en: Vec3,
+    relative_spin: Vec3,
+    kr: f64,
+    limit: f64,
+    viscous_damping: f64,
+    inertia: f64,
+    dt: f64,
+    update: bool,
+) -> RollingTorque {
+    let spin = remove_normal(relative_spin, en);
+    let increment = scale(spin, dt * kr);
+    let mut r = [spring[0] + increment[0], spring[1] + increment[1], spring[2] + increment[2]];
+    let magnitude = norm(r);
+    if magnitude > limit {
+        r = scale(r, limit / magnitude);
+        if update {
+            *spring = r;
+        }
+    } else {
+        if update {
+            *spring = r;
+        }
+        let coefficient = viscous_damping * 2.0 * (inertia * kr).sqrt();
+        r = [r[0] + coefficient * spin[0], r[1] + coefficient * spin[1], r[2] + coefficient * spin[2]];
+    }
+    RollingTorque::opposed(r)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -312,11 +382,13 @@ mod tests {
             radius_i: 5e-4,
             omega_i: [3.0, -1.0, 0.5],
             body_j: None,
+            mass_i: 2.3e-6,
+            mass_j: 0.0,
             dt: 1e-6,
         };
-        let wall = RollingModel::Cdt.torque(&input, 0.4, &mut [], true);
+        let wall = RollingModel::Cdt.torque(&input, 0.4, 0.0, &mut [], true);
         assert_eq!(wall, cdt_wall(input.en, input.spin, 1e3, 1e-5, 5e-4, 0.4));
-        let pair = RollingModel::Cdt.torque(&RollingInput { body_j: Some((5e-4, [0.0; 3])), ..input }, 0.4, &mut [], true);
+        let pair = RollingModel::Cdt.torque(&RollingInput { body_j: Some((5e-4, [0.0; 3])), ..input }, 0.4, 0.0, &mut [], true);
         assert_eq!(pair, cdt(input.en, input.spin, 1e3, 1e-5, 5e-4, 0.4));
         // Both are μr kn δ R along the spin's tangential part, rounded in their own order.
         for k in 0..3 {
@@ -365,9 +437,67 @@ mod tests {
         let (kt, reff) = (1e3, 2.5e-4);
         let spring = [1e-6, -2e-6, 0.0];
         let kr = kt * reff * reff;
-        let stored = RollingModel::Epsd2.stored_energy(kt, reff, &spring);
+        let stored = RollingModel::Epsd2.stored_energy(5e3, kt, reff, 0.4, &spring);
         assert!((stored - (1e-12 + 4e-12) / (2.0 * kr)).abs() < 1e-12 * stored);
-        assert_eq!(RollingModel::Cdt.stored_energy(kt, reff, &[]), 0.0);
+        assert_eq!(RollingModel::Cdt.stored_energy(5e3, kt, reff, 0.4, &[]), 0.0);
         assert_eq!(RollingModel::Epsd2.history().len(), 3);
+        // epsd's spring: kr = 2.25 kn μr² R*².
+        let kr = 2.25 * 5e3 * 0.16 * reff * reff;
+        let stored = RollingModel::Epsd.stored_energy(5e3, kt, reff, 0.4, &spring);
+        assert!((stored - (1e-12 + 4e-12) / (2.0 * kr)).abs() < 1e-12 * stored);
+        assert_eq!(RollingModel::Epsd.history().len(), 3);
+    }
+
+    /// A contact under a steady relative spin ω, as a spring kr loaded by ω dt per step: the
+    /// spring torque grows by kr ω dt per step (plus the dashpot ηr 2 sqrt(I kr) ω on top,
+    /// not stored) until it reaches μr |Fn| R*, where it stays and the dashpot drops out.
+    #[test]
+    fn epsd_loads_its_spring_with_a_dashpot_on_top_until_it_caps() {
+        let (m, r, kn, fnorm, mu_r, eta, dt) = (2.3e-6, 5e-4, 1e3, 1e-2, 0.3, 0.5, 1e-6);
+        let reff = effective_radius(r, Some(r));
+        let input = RollingInput {
+            en: [0.0, 0.0, 1.0],
+            spin: [2.0, 0.0, 7.0],
+            overlap: 1e-5,
+            normal_force: fnorm,
+            normal_stiffness: kn,
+            tangential_stiffness: 1e3,
+            effective_radius: reff,
+            radius_i: r,
+            omega_i: [2.0, 0.0, 7.0],
+            body_j: Some((r, [0.0; 3])),
+            mass_i: m,
+            mass_j: m,
+            dt,
+        };
+        let kr = 2.25 * kn * mu_r * mu_r * reff * reff;
+        let inertia = 1.4 * (m * r * r) / 2.0;
+        assert!((pair_rolling_inertia(m, r, m, r) - inertia).abs() < 1e-15 * inertia);
+        let dashpot = eta * 2.0 * (inertia * kr).sqrt() * 2.0;
+        let limit = fnorm * reff * mu_r;
+        let mut spring = [0.0; 3];
+        let first = RollingModel::Epsd.torque(&input, mu_r, eta, &mut spring, true);
+        // The torsion (z) is removed; i is turned back, j forward.
+        assert!((spring[0] - kr * 2.0 * dt).abs() < 1e-12 * spring[0] && spring[2] == 0.0);
+        assert!((first.torque_i[0] + spring[0] + dashpot).abs() < 1e-12 * dashpot);
+        assert_eq!(first.torque_j[0], -first.torque_i[0]);
+        // Evaluating without update leaves the spring alone.
+        let held = spring;
+        RollingModel::Epsd.torque(&input, mu_r, eta, &mut spring, false);
+        assert_eq!(spring, held);
+        let steps_to_cap = (limit / (kr * 2.0 * dt)).ceil() as usize;
+        for _ in 1..steps_to_cap + 2 {
+            RollingModel::Epsd.torque(&input, mu_r, eta, &mut spring, true);
+        }
+        assert!((spring[0] - limit).abs() < 1e-12 * limit, "{spring:?} vs {limit}");
+        let capped = RollingModel::Epsd.torque(&input, mu_r, eta, &mut spring, true);
+        assert!((capped.torque_i[0] + limit).abs() < 1e-12 * limit, "no dashpot once capped");
+        // At a wall the inertia is 1.4 m R².
+        let wall = RollingInput { body_j: None, effective_radius: r, ..input };
+        let mut s = [0.0; 3];
+        let w = RollingModel::Epsd.torque(&wall, mu_r, eta, &mut s, true);
+        let kr_wall = 2.25 * kn * mu_r * mu_r * r * r;
+        let expected = kr_wall * 2.0 * dt + eta * 2.0 * (1.4 * m * r * r * kr_wall).sqrt() * 2.0;
+        assert!((w.torque_i[0] + expected).abs() < 1e-12 * expected);
     }
 }

@@ -146,7 +146,7 @@ fn a_contact_that_separates_and_reforms_within_one_step_reloads_on_the_virgin_br
 #[test]
 fn zero_and_denormal_overlaps_through_the_whole_contact_are_finite() {
     for (n, chi) in [(1.0, None), (1.5, None), (2.0, Some(1.0)), (0.5, Some(2.0))] {
-        for rolling in [RollingModel::Edem, RollingModel::Cdt, RollingModel::Epsd2] {
+        for rolling in [RollingModel::Edem, RollingModel::Cdt, RollingModel::Epsd2, RollingModel::Epsd] {
             let params = PairParams {
                 normal: NormalParams { overlap_exponent: n, adhesion_exponent: chi, restitution: 0.5, ..Default::default() },
                 tangential: TangentialModel::History,
@@ -163,6 +163,8 @@ fn zero_and_denormal_overlaps_through_the_whole_contact_are_finite() {
                     velocity_j: [0.1, 0.0, 0.0],
                     omega_i: [0.0, 0.0, 3.0],
                     omega_j: [0.0, 1.0, 0.0],
+                    mass_i: 2e-6,
+                    mass_j: 2e-6,
                 };
                 let kin = Kinematics {
                     en: [1.0, 0.0, 0.0],
@@ -176,7 +178,7 @@ fn zero_and_denormal_overlaps_through_the_whole_contact_are_finite() {
                 };
                 let mut history = [0.0; 7];
                 for update in [false, true, true] {
-                    let c = law.pair_contact(&kin, &bodies, 2e-6, 2e-6, 1e-6, &mut history[..law.layout().len()], update);
+                    let c = law.pair_contact(&kin, &bodies, 1e-6, &mut history[..law.layout().len()], update);
                     let all = c.force_i.iter().chain(&c.torque_i).chain(&c.torque_j);
                     assert!(all.copied().all(f64::is_finite), "n {n}, χ {chi:?}, {rolling:?}, δ {overlap:e}: {c:?}");
                     assert!(history.iter().all(|h| h.is_finite()));

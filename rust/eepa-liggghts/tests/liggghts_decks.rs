@@ -716,6 +716,7 @@ fn every_registered_combination_runs() {
     for (normal, rolling) in [
         ("eepa", "off"),
         ("eepa", "cdt"),
+        ("eepa", "epsd"),
         ("eepa", "epsd2"),
         ("eepa", "edem"),
         ("hooke", "edem"),
@@ -739,6 +740,7 @@ fn every_registered_combination_runs() {
             deck = deck.replace("pair_style gran model eepa tangential history", &line);
             // Properties LIGGGHTS' own models and rolling models ask for.
             let extra = "fix rf all property/global coefficientRollingFriction peratomtypepair 1 0.3\n\
+                         fix rv all property/global coefficientRollingViscousDamping peratomtypepair 1 0.3\n\
                          fix ym all property/global youngsModulus peratomtype 5e6\n\
                          fix pr all property/global poissonsRatio peratomtype 0.3\n\
                          fix kn all property/global kn peratomtypepair 1 1000\n\

@@ -104,6 +104,32 @@ int main(void) {
     CHECK(eepa_rolling_torque(&pe, &ri, NULL, &ro) == EEPA_OK, "rolling");
     CHECK(fabs(ro.torque_i[0] + 0.85 * 1e-2 * 5e-4) < 1e-18 && ro.torque_j[0] == 0.0, "edem torque %g", ro.torque_i[0]);
 
+    /* epsd: the spring takes kr omega dt with kr = 2.25 kn mu_r^2 R*^2, the dashpot
+     * eta_r 2 sqrt(I kr) omega (I = 1.4 Ii Ij / (Ii + Ij), Ii = m R^2) comes on top. */
+    eepa_params epsd = params;
+    epsd.rolling_model = EEPA_ROLLING_EPSD;
+    epsd.rolling_friction = 0.3;
+    epsd.rolling_viscous_damping = 0.5;
+    eepa_prepared pd;
+    CHECK(eepa_prepare(&epsd, &pd) == EEPA_OK, "prepare epsd");
+    ri.normal_stiffness = 1e3;
+    ri.mass_i = ri.mass_j = 2.278e-6;
+    double spring[3] = {0.0, 0.0, 0.0};
+    ri.update_history = 1;
+    CHECK(eepa_rolling_torque(&pd, &ri, spring, &ro) == EEPA_OK, "epsd");
+    const double reff = 2.5e-4, kr = 2.25 * 1e3 * 0.09 * reff * reff;
+    const double inertia = 1.4 * 2.278e-6 * 5e-4 * 5e-4 / 2.0;
+    CHECK(fabs(spring[0] - kr * 2.0 * 1e-6) < 1e-12 * kr * 2.0 * 1e-6, "epsd spring %g", spring[0]);
+    const double expected = spring[0] + 0.5 * 2.0 * sqrt(inertia * kr) * 2.0;
+    CHECK(fabs(ro.torque_i[0] + expected) < 1e-12 * expected && ro.torque_j[0] == -ro.torque_i[0], "epsd torque %g", ro.torque_i[0]);
+    ri.mass_j = 0.0;
+    CHECK(eepa_rolling_torque(&pd, &ri, spring, &ro) == EEPA_ERR_INVALID_INPUT, "epsd without a mass");
+    CHECK(strstr(eepa_last_error(), "mass_j"), "%s", eepa_last_error());
+    ri.mass_j = 2.278e-6;
+    epsd.rolling_viscous_damping = -0.1;
+    CHECK(eepa_prepare(&epsd, &pd) == EEPA_ERR_INVALID_PARAM, "negative eta_r");
+    CHECK(eepa_last_error_param() == EEPA_PARAM_ROLLING_VISCOUS_DAMPING, "param code %d", eepa_last_error_param());
+
     /* Time-step estimates. */
     eepa_timestep_estimate est;
     CHECK(eepa_stable_timestep(&prepared, 2.278e-6, 2.278e-6, 1e-5, &est) == EEPA_OK, "timestep");

@@ -96,6 +96,18 @@ impl Engine {
                 return Err(format!("Illegal dump {} command, unknown keyword or mesh '{m}'", args[2]));
             }
         }
+        if d.style == crate::output::dump::DumpStyle::LocalGranVtk {
+            let cid = &d.names[0];
+            let valid = "dump local/gran requires a valid ID of a compute pair/gran/local to be provided";
+            let c = self.computes.iter().find(|c| c.id() == cid).ok_or_else(|| format!("{valid} (no compute '{cid}')"))?;
+            let pgl = c.as_pair_local().ok_or_else(|| format!("{valid} (compute '{cid}' is {})", c.style()))?;
+            if pgl.vtk_layout(0).is_none() {
+                return Err(format!("dump local/gran requires a valid ID of a compute pair/gran/local that writes the positions (compute '{cid}' has no 'pos')"));
+            }
+            if !d.path.ends_with(".vtk") {
+                self.out.warning("Unknown suffix in dump local/gran/vtk, expected .vt{u,p,k}. Writing legacy VTK file.");
+            }
+        }
         for (cid, col) in d.compute_columns() {
             if d.style == crate::output::dump::DumpStyle::Local {
                 let c = self.computes.iter().find(|c| c.id() == cid).ok_or_else(|| format!("Could not find dump local compute ID '{cid}'"))?;

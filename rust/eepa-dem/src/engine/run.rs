@@ -179,6 +179,10 @@ fn write_dumps(engine: &mut Engine, setup: bool) -> Result<(), String> {
         if !engine.dumps[k].due(step, setup) {
             continue;
         }
+        if engine.dumps[k].style == crate::output::dump::DumpStyle::LocalGranVtk {
+            write_local_gran_vtk(engine, k, step)?;
+            continue;
+        }
         let mut computed = Vec::new();
         // The touching pairs, evaluated once per snapshot for the local computes.
         let mut pairs = None;
@@ -211,6 +215,25 @@ fn write_dumps(engine: &mut Engine, setup: bool) -> Result<(), String> {
         dumps[k].write(scene, step, &computed)?;
     }
     Ok(())
+}
+
+/// A `dump local/gran/vtk` snapshot: its pair/gran/local compute's rows, evaluated now.
+fn write_local_gran_vtk(engine: &mut Engine, k: usize, step: u64) -> Result<(), String> {
+    let dump = &engine.dumps[k];
+    let cid = &dump.names[0];
+    let c = engine.computes.iter().find(|c| c.id() == cid).ok_or_else(|| format!("dump {}: compute '{cid}' does not exist", dump.id))?;
+    let pgl = c.as_pair_local().ok_or_else(|| format!("dump {}: compute {cid} is not a pair/gran/local compute", dump.id))?;
+    let (columns, history) = if pgl.wall {
+        let wall = engine.mesh_wall_for_local().ok_or_else(|| format!("dump {}: compute {cid}: no mesh wall/gran fix is left", dump.id))?;
+        let (records, history) = step::local::wall_contacts(&engine.scene, wall, engine.settings.dt);
+        (pgl.wall_columns(&engine.scene, &records, history)?, history)
+    } else {
+        let records = step::local::pair_contacts(&engine.scene, &engine.state, &engine.settings);
+        let history = engine.state.law.as_ref().map_or(0, |l| l.history_len);
+        (pgl.columns(&engine.scene, &records, history), history)
+    };
+    let layout = pgl.vtk_layout(history).ok_or_else(|| format!("dump {}: compute {cid} writes no positions", dump.id))?;
+    engine.dumps[k].write_local_gran_vtk(step, &layout, &columns)
 }
 
 /// The energy ledger's row for the thermo line just written.

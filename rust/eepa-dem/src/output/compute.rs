@@ -414,6 +414,17 @@ impl Compute for Reduce {
     }
 }
 
+/// What `dump local/gran/vtk` writes of a pair/gran/local compute (column offsets).
+#[derive(Clone, Debug, PartialEq)]
+pub struct LocalVtkLayout {
+    /// The first of the six position columns (x1, then x2).
+    pub points: usize,
+    /// The contact point's three columns (`contactPoint`).
+    pub contact_point: Option<usize>,
+    /// Cell arrays: VTK name, components, first column.
+    pub arrays: Vec<(&'static str, usize, usize)>,
+}
+
 /// `compute ID group pair/gran/local [pos] [vel] [id] [force] [force_normal]
 /// [force_tangential] [torque] [torque_normal] [torque_tangential] [history] [contactArea]
 /// [delta] [contactPoint]` (compute_pair_gran_local.cpp): one row per touching pair of the
@@ -477,6 +488,41 @@ impl PairGranLocal {
         fields.sort();
         fields.dedup();
         Ok(PairGranLocal { id: id.to_string(), groupbit, fields, wall: false })
+    }
+
+    /// Where `dump local/gran/vtk` finds its data in this compute's columns (`history` values
+    /// per row), as dump_local_gran.cpp reads them: the two positions as points, the contact
+    /// point as a third one, and the cell arrays vel1, vel2, id1, id2, force..., contact_area,
+    /// delta (history and the periodic flag are not written). `None` without `pos`.
+    pub fn vtk_layout(&self, history: usize) -> Option<LocalVtkLayout> {
+        use LocalField::*;
+        let mut layout = LocalVtkLayout { points: 0, contact_point: None, arrays: Vec::new() };
+        let mut offset = 0;
+        let mut has_pos = false;
+        for field in &self.fields {
+            let (width, arrays): (usize, &[(&'static str, usize, usize)]) = match field {
+                Pos => (6, &[]),
+                Vel => (6, &[("vel1", 3, 0), ("vel2", 3, 3)]),
+                Id => (3, &[("id1", 1, 0), ("id2", 1, 1)]),
+                Force => (3, &[("force", 3, 0)]),
+                ForceNormal => (3, &[("force_normal", 3, 0)]),
+                ForceTangential => (3, &[("force_tangential", 3, 0)]),
+                Torque => (3, &[("torque", 3, 0)]),
+                TorqueNormal => (3, &[("torque_normal", 3, 0)]),
+                TorqueTangential => (3, &[("torque_tangential", 3, 0)]),
+                History => (history, &[]),
+                ContactArea => (1, &[("contact_area", 1, 0)]),
+                Delta => (1, &[("delta", 1, 0)]),
+                ContactPoint => (3, &[]),
+            };
+            match field {
+                Pos => (has_pos, layout.points) = (true, offset),
+                ContactPoint => layout.contact_point = Some(offset),
+                _ => layout.arrays.extend(arrays.iter().map(|&(name, n, at)| (name, n, offset + at))),
+            }
+            offset += width;
+        }
+        has_pos.then_some(layout)
     }
 
     /// The columns of the pairs `pairs` (by column, each one value per row), `history` values

@@ -11,7 +11,7 @@ use std::fs::File;
 use std::io::{BufWriter, Write};
 
 use eepa_deck::format_spec;
-use super::compute::Attribute;
+use super::compute::{Attribute, LocalVtkLayout};
 use crate::scene::{Boundary, Scene};
 
 /// A column of a dump.
@@ -68,6 +68,9 @@ pub enum DumpStyle {
     MeshVtk { stress: bool, wear: bool },
     /// `local`: one line per row of local computes (`c_ID[k]`, `index`), LAMMPS' dump local.
     Local,
+    /// `local/gran/vtk`: the rows of a pair/gran/local compute (its ID in `names`) as legacy
+    /// VTK poly data, a line per contact, in the bytes of LIGGGHTS' VTK writer.
+    LocalGranVtk,
 }
 
 pub struct DumpCustom {
@@ -91,6 +94,9 @@ pub struct DumpCustom {
 impl DumpCustom {
     /// `dump ID group custom|custom/vtk N file columns...` (arguments after `dump`).
     pub fn parse(args: &[String], groupbit: u32) -> Result<DumpCustom, String> {
+        if args.len() < 6 && args.get(2).is_some_and(|s| s == "local/gran/vtk") {
+            return Err("dump local/gran/vtk requires 6 arguments".into());
+        }
         if args.len() < 6 && !(args.len() == 5 && args[2] == "mesh/stl") {
             return Err("expected 'dump ID group custom|custom/vtk N file column...' or 'dump ID group mesh/stl N file [mesh IDs]'".into());
         }
@@ -110,8 +116,8 @@ impl DumpCustom {
             "mesh/stl" => DumpStyle::MeshStl,
             "mesh/gran/VTK" | "mesh/vtk" => DumpStyle::MeshVtk { stress: false, wear: false },
             "local" => DumpStyle::Local,
-            "local/gran/vtk" => return Err("dump style 'local/gran/vtk' is not supported; 'dump local' writes the same pairs as text".into()),
-            other => return Err(format!("dump style '{other}' is not supported (custom, custom/vtk, local, mesh/stl, mesh/gran/VTK)")),
+            "local/gran/vtk" => DumpStyle::LocalGranVtk,
+            other => return Err(format!("dump style '{other}' is not supported (custom, custom/vtk, local, local/gran/vtk, mesh/stl, mesh/gran/VTK)")),
         };
         let every = crate::scene::parse::positive(&args[3], "dump interval")? as u64;
         if let DumpStyle::MeshVtk { .. } = style {
@@ -142,6 +148,18 @@ impl DumpCustom {
                 return Err("Dump mesh/vtk: No dump quantity selected".into());
             }
             return Ok(DumpCustom::of_meshes(&args[0], groupbit, DumpStyle::MeshVtk { stress, wear }, every, path, meshes));
+        }
+        if style == DumpStyle::LocalGranVtk {
+            // dump_local_gran.cpp: an optional `local_gran`, the compute's ID, nothing after it.
+            let rest = if args[5] == "local_gran" { &args[6..] } else { &args[5..] };
+            let compute = rest.first().ok_or("dump local/gran is missing arguments")?;
+            if rest.len() > 1 {
+                return Err(format!("Could not find follow-up keyword in local/gran ('{}')", rest[1]));
+            }
+            if [".vtp", ".vtu", ".pvtp", ".pvtu"].iter().any(|x| path.ends_with(x)) {
+                return Err(format!("dump local/gran/vtk file '{path}': eepa-dem writes legacy .vtk files only (no XML .vtp/.vtu)"));
+            }
+            return Ok(DumpCustom::of_meshes(&args[0], groupbit, style, every, path, vec![compute.clone()]));
         }
         if style == DumpStyle::MeshStl {
             if !path.contains('*') {
@@ -176,7 +194,7 @@ impl DumpCustom {
                 }
                 Some(BufWriter::new(File::create(&path).map_err(|e| format!("cannot open dump file '{path}': {e}"))?))
             }
-            DumpStyle::MeshStl | DumpStyle::MeshVtk { .. } => None,
+            DumpStyle::MeshStl | DumpStyle::MeshVtk { .. } | DumpStyle::LocalGranVtk => None,
             DumpStyle::Vtk { .. } => {
                 if columns.is_empty() {
                     return Err("No dump custom/vtk arguments specified".into());
@@ -321,8 +339,17 @@ impl DumpCustom {
         match self.style {
             DumpStyle::Custom => self.write_text(scene, step, &table, "ATOMS"),
             DumpStyle::Vtk { xml } => self.write_vtk(scene, step, &table, xml),
-            DumpStyle::MeshStl | DumpStyle::MeshVtk { .. } | DumpStyle::Local => Ok(()),
+            DumpStyle::MeshStl | DumpStyle::MeshVtk { .. } | DumpStyle::Local | DumpStyle::LocalGranVtk => Ok(()),
         }
+    }
+
+    /// The snapshot of a `local/gran/vtk` dump: `columns` are the compute's (by column, a
+    /// value per contact), `layout` says where the positions and arrays are.
+    pub fn write_local_gran_vtk(&mut self, step: u64, layout: &LocalVtkLayout, columns: &[Vec<f64>]) -> Result<(), String> {
+        self.last_step = Some(step);
+        let (path, _) = vtk_paths(&self.path, step);
+        let text = local_gran_vtk(layout, columns);
+        std::fs::write(&path, text).map_err(|e| format!("dump {}: cannot write '{path}': {e}", self.id))
     }
 
     /// The meshes as legacy VTK poly data: three points per triangle, one polygon each, and
@@ -544,6 +571,68 @@ impl DumpCustom {
 }
 
 /// The file of one VTK snapshot, and its box file (LIGGGHTS' DumpCustomVTK::setFileCurrent:
+/// LIGGGHTS' contacts file (DumpLocalGran::buf2arrays, written by VTK's legacy poly data
+/// writer, file version 5.1): per contact the points x1, x2 (and the contact point) as
+/// floats, a line x1–x2 (and x1–cp, x2–cp, each repeating the contact's cell values), then the
+/// cell arrays as doubles. VTK prints floats `%g`, doubles `%.11g`, ids as integers, each
+/// followed by a space, nine to a line, and ends every list with a newline; an empty
+/// snapshot has its points header only, and without arrays there is no CELL_DATA.
+fn local_gran_vtk(layout: &LocalVtkLayout, columns: &[Vec<f64>]) -> String {
+    use eepa_deck::format_g;
+    let rows = columns.first().map_or(0, |c| c.len());
+    let cells_per_row = if layout.contact_point.is_some() { 3 } else { 1 };
+    let mut s = String::from("# vtk DataFile Version 5.1\nGenerated by LIGGGHTS\nASCII\nDATASET POLYDATA\n");
+    let point = |r: usize, at: usize| (0..3).map(move |d| columns[at + d][r]);
+    let mut points = Vec::with_capacity(rows * 9);
+    for r in 0..rows {
+        points.extend(point(r, layout.points).chain(point(r, layout.points + 3)));
+        if let Some(cp) = layout.contact_point {
+            points.extend(point(r, cp));
+        }
+    }
+    s.push_str(&format!("POINTS {} float\n", points.len() / 3));
+    vtk_list(&mut s, points.iter().map(|&v| format_g(v as f32 as f64, 6)));
+    let cells = rows * cells_per_row;
+    if cells == 0 {
+        return s;
+    }
+    s.push_str(&format!("LINES {} {}\nOFFSETS vtktypeint64\n", cells + 1, 2 * cells));
+    vtk_list(&mut s, (0..=cells).map(|k| (2 * k).to_string()));
+    s.push_str("CONNECTIVITY vtktypeint64\n");
+    let ends = |r: usize| -> Vec<usize> {
+        if cells_per_row == 3 {
+            let b = 3 * r;
+            vec![b, b + 1, b, b + 2, b + 1, b + 2]
+        } else {
+            vec![2 * r, 2 * r + 1]
+        }
+    };
+    vtk_list(&mut s, (0..rows).flat_map(ends).map(|k| k.to_string()));
+    if layout.arrays.is_empty() {
+        return s;
+    }
+    s.push_str(&format!("CELL_DATA {cells}\nFIELD FieldData {}\n", layout.arrays.len()));
+    for &(name, n, at) in &layout.arrays {
+        s.push_str(&format!("{name} {n} {cells} double\n"));
+        let tuple = |r: usize| (0..n).map(move |c| columns[at + c][r]);
+        vtk_list(&mut s, (0..rows).flat_map(|r| (0..cells_per_row).flat_map(move |_| tuple(r))).map(|v| format_g(v, 11)));
+    }
+    s
+}
+
+/// One of VTK's ASCII value lists: each value and a space, a newline after every ninth and
+/// one at the end.
+fn vtk_list(s: &mut String, values: impl Iterator<Item = String>) {
+    for (j, v) in values.enumerate() {
+        s.push_str(&v);
+        s.push(' ');
+        if (j + 1) % 9 == 0 {
+            s.push('\n');
+        }
+    }
+    s.push('\n');
+}
+
 /// `dump*.vtk` → `dump100.vtk`, `dumpboundingBox_100.vtk`; without `*`, `d.vtk`,
 /// `d_boundingBox.vtk`).
 fn vtk_paths(pattern: &str, step: u64) -> (String, String) {

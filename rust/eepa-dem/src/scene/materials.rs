@@ -148,13 +148,14 @@ impl GranSpec {
         if word(i) == Some("rolling_friction") {
             rolling = match word(i + 1) {
                 Some("cdt") => RollingModel::Cdt,
+                Some("epsd") => RollingModel::Epsd,
                 Some("epsd2") => RollingModel::Epsd2,
                 Some("edem") => RollingModel::Edem,
                 Some("edem/implicit") => RollingModel::EdemImplicit,
                 Some("off") => RollingModel::Off,
                 Some(other) => {
                     return Err(format!(
-                        "rolling_friction model '{other}' is not supported (supported: cdt, epsd2, edem, edem/implicit, off)"
+                        "rolling_friction model '{other}' is not supported (supported: cdt, epsd, epsd2, edem, edem/implicit, off)"
                     ))
                 }
                 None => return Err("'rolling_friction' needs a model name".into()),
@@ -229,7 +230,7 @@ impl GranSpec {
                         return Err("setting 'tangential_reduce on' is not supported".into());
                     }
                 }
-                "torsionTorque" if self.rolling == RollingModel::Cdt || self.rolling == RollingModel::Epsd2 => {
+                "torsionTorque" if matches!(self.rolling, RollingModel::Cdt | RollingModel::Epsd | RollingModel::Epsd2) => {
                     if on {
                         return Err("setting 'torsionTorque on' is not supported".into());
                     }
@@ -554,6 +555,7 @@ impl ResolvedGran {
                         tangential_stiffness_ratio: at(&ratio, p),
                         friction: 0.0,
                         rolling_friction: 0.0,
+                        rolling_viscous_damping: 0.0,
                         tangential: spec.tangential,
                         rolling: spec.rolling,
                         friction_limit: spec.friction_limit(),
@@ -585,6 +587,15 @@ impl ResolvedGran {
         } else {
             None
         };
+        let rolling_damping = if spec.rolling == RollingModel::Epsd {
+            let table = props.per_type_pair("coefficientRollingViscousDamping", n, &format!("{caller}: rolling_friction model epsd"))?;
+            if let Some(bad) = table.iter().find(|v| !(v.is_finite() && **v >= 0.0)) {
+                return Err(format!("{caller}: coefficientRollingViscousDamping must be a finite number >= 0, got {bad}"));
+            }
+            Some(table)
+        } else {
+            None
+        };
         let cohesion_density = if spec.cohesion != CohesionKind::Off {
             Some(props.per_type_pair("cohesionEnergyDensity", n, &format!("{caller}: cohesion model"))?)
         } else {
@@ -602,6 +613,7 @@ impl ResolvedGran {
                 },
                 friction: friction.as_ref().map_or(0.0, |t| at(t, p)),
                 rolling_friction: rolling_friction.as_ref().map_or(0.0, |t| at(t, p)),
+                rolling_viscous_damping: rolling_damping.as_ref().map_or(0.0, |t| at(t, p)),
             })
             .collect();
         let sub = make(tj, sub_values);

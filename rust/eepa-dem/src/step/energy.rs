@@ -26,8 +26,8 @@
 //! velocity (that part is work done by the wall, `w_walls`).
 //!
 //! - Damping and rolling resistance (`cdt`, `edem`) are purely dissipative: their absorbed
-//!   work is their dissipation. The epsd2 spring stores |M|²/(2 kr); rolling dissipation is
-//!   the absorbed work minus that.
+//!   work is their dissipation. The epsd and epsd2 springs store |M|²/(2 kr) (epsd's
+//!   dashpot is dissipative); rolling dissipation is the absorbed work minus that.
 //! - `edem/implicit` has no torque: its dissipation is what each implicit spin update takes
 //!   out, ½ I (|ω*|² − |ω|²) ≥ 0 (`integrate::SpinEnergy`). Because the final update moves ω
 //!   off ω* = ω + dt/2 τ/I, the trapezoid of τ·ω at full-step spins misses dt/2 (ω* − ω)·τ of
@@ -59,7 +59,7 @@ use std::fs::File;
 use std::io::{BufWriter, Write};
 
 use eepa_law::energy::spring_energy;
-use eepa_law::{ContactForces, Kinematics, NormalModel, RollingModel, TangentialModel, Vec3};
+use eepa_law::{ContactForces, Kinematics, NormalModel, TangentialModel, Vec3};
 
 use crate::scene::materials::ResolvedGran;
 use crate::scene::particles::{Particles, INERTIA};
@@ -79,6 +79,8 @@ pub trait ContactEnergy: ContactKernel {
     /// dissipation of the evaluation (J). `before` is the first history double before the
     /// evaluation (δmax for the hysteretic laws), `history` the contact's history after it.
     fn normal_energy(&self, itype: u32, other: Other, overlap: f64, before: f64, history: &[f64], forces: &ContactForces) -> (f64, f64);
+    /// The energy the rolling spring (`epsd`, `epsd2`) stores, J; `spring` is its history.
+    fn rolling_energy(&self, itype: u32, other: Other, forces: &ContactForces, effective_radius: f64, spring: &[f64]) -> f64;
 }
 
 /// Every kernel books its normal model's own closed forms (`NormalModel::energy`).
@@ -91,6 +93,15 @@ impl<T: Models, S: SubKinds> ContactEnergy for Kernel<'_, T, S> {
         };
         (e.stored, e.plastic)
     }
+
+    fn rolling_energy(&self, it: u32, other: Other, forces: &ContactForces, effective_radius: f64, spring: &[f64]) -> f64 {
+        let sub = match other {
+            Other::Particle(jt) => self.sub.get(it, jt),
+            Other::Wall => self.sub.get_wall(it),
+        };
+        let n = &forces.normal;
+        sub.rolling.stored_energy(n.stiffness, n.tangential_stiffness, effective_radius, sub.rolling_friction, spring)
+    }
 }
 
 /// Where the sub-models keep their springs in a contact's history.
@@ -98,7 +109,7 @@ impl<T: Models, S: SubKinds> ContactEnergy for Kernel<'_, T, S> {
 pub struct Layout {
     /// Offset of the shear displacement (3 doubles), `tangential history`.
     pub shear: Option<usize>,
-    /// Offset of the epsd2 spring torque (3 doubles).
+    /// Offset of the rolling spring torque (3 doubles, `epsd` and `epsd2`).
     pub rolling_spring: Option<usize>,
 }
 
@@ -107,7 +118,7 @@ impl Layout {
         let Some(sub) = law.sub.values.first() else { return Layout::default() };
         let shear = (sub.tangential == TangentialModel::History).then_some(law.normal_history_len);
         let after_shear = law.normal_history_len + if shear.is_some() { 3 } else { 0 };
-        Layout { shear, rolling_spring: (sub.rolling == RollingModel::Epsd2).then_some(after_shear) }
+        Layout { shear, rolling_spring: (!sub.rolling.history().is_empty()).then_some(after_shear) }
     }
 }
 
@@ -356,10 +367,7 @@ impl Ledger {
                 self.stored_tangential += spring_energy(kt, [history[o], history[o + 1], history[o + 2]]);
             }
             if let Some(o) = layout.rolling_spring {
-                let kr = kt * radius * radius;
-                if kr > 0.0 {
-                    self.stored_rolling += spring_energy(1.0 / kr, [history[o], history[o + 1], history[o + 2]]);
-                }
+                self.stored_rolling += kernel.rolling_energy(itype, other.0, c, radius, &history[o..o + 3]);
             }
         }
     }

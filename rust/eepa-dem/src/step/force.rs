@@ -341,7 +341,7 @@ macro_rules! with_kernel {
     };
     (typed $resolved:expr, $k:ident => $body:expr) => {{
         use $crate::step::force::FixedSub;
-        use eepa_law::contact::{RollingCdt, RollingEdem, RollingEdemImplicit, RollingEpsd2, RollingOff, TangentialHistory};
+        use eepa_law::contact::{RollingCdt, RollingEdem, RollingEdemImplicit, RollingEpsd, RollingEpsd2, RollingOff, TangentialHistory};
         use eepa_law::RollingModel;
         let resolved: &$crate::scene::materials::ResolvedGran = $resolved;
         match $crate::step::force::uniform_subs(&resolved.sub) {
@@ -349,6 +349,7 @@ macro_rules! with_kernel {
             Some((eepa_law::TangentialModel::History, RollingModel::Edem)) => $crate::with_kernel!(@subs FixedSub<TangentialHistory, RollingEdem>, resolved, $k => $body),
             Some((eepa_law::TangentialModel::History, RollingModel::Off)) => $crate::with_kernel!(@subs FixedSub<TangentialHistory, RollingOff>, resolved, $k => $body),
             Some((eepa_law::TangentialModel::History, RollingModel::Epsd2)) => $crate::with_kernel!(@subs FixedSub<TangentialHistory, RollingEpsd2>, resolved, $k => $body),
+            Some((eepa_law::TangentialModel::History, RollingModel::Epsd)) => $crate::with_kernel!(@subs FixedSub<TangentialHistory, RollingEpsd>, resolved, $k => $body),
             Some((eepa_law::TangentialModel::History, RollingModel::EdemImplicit)) => $crate::with_kernel!(@subs FixedSub<TangentialHistory, RollingEdemImplicit>, resolved, $k => $body),
             _ => $crate::with_kernel!(@subs $crate::step::force::AnySub, resolved, $k => $body),
         }
@@ -490,6 +491,8 @@ fn contact<K: ContactKernel, T: Tally<K>>(kernel: &K, p: &ParticleView, pair: [u
         velocity_j: p.v[j],
         omega_i: p.omega[i],
         omega_j: p.omega[j],
+        mass_i: p.mass[i],
+        mass_j: p.mass[j],
     };
     match pair_kinematics(&bodies) {
         Some(kin) => {
@@ -791,6 +794,8 @@ mod tests {
             velocity_j: [0.0; 3],
             omega_i: [0.0; 3],
             omega_j: [0.0; 3],
+            mass_i: m,
+            mass_j: m,
         };
         let kin = pair_kinematics(&bodies).unwrap();
         let (mut h_mixed, mut h_uniform) = ([0.0; 4], [0.0; 4]);

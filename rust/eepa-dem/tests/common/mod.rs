@@ -194,3 +194,23 @@ pub fn assert_same_thermo(dir: &Path, label: &str) {
     println!("{label} thermo: {} rows x {ncol} columns, max relative difference {worst:e} {at}", a.len());
     assert!(worst <= 1e-10, "{label}: thermo differs by {worst:e} at {at}");
 }
+
+/// Compare the files `dir/{a}*` with `dir/{b}*` (same suffixes) byte for byte; returns how
+/// many pairs there were. Panics on the first difference, naming the file and the line.
+pub fn same_vtk_files(dir: &Path, a: &str, b: &str) -> usize {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter_map(|n| n.strip_prefix(a).map(String::from))
+        .collect();
+    names.sort();
+    for suffix in &names {
+        let (x, y) = (dir.join(format!("{a}{suffix}")), dir.join(format!("{b}{suffix}")));
+        let (x, y) = (std::fs::read_to_string(&x).unwrap(), std::fs::read_to_string(&y).unwrap_or_else(|e| panic!("{}: {e}", y.display())));
+        if x != y {
+            let (k, (l, m)) = x.lines().zip(y.lines()).enumerate().find(|(_, (l, m))| l != m).unwrap_or((0, ("(length)", "(length)")));
+            panic!("{a}{suffix} and {b}{suffix} differ first at line {}:\n{l}\n{m}", k + 1);
+        }
+    }
+    names.len()
+}

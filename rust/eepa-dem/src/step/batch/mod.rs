@@ -426,8 +426,8 @@ mod tests {
             _ => rng.vec(50.0),
         };
         Case {
-            bodies: Bodies { delta, radius_i: ri, radius_j: rj, velocity_i: rng.vec(0.5), velocity_j: rng.vec(0.5), omega_i, omega_j },
-            sub: SubModels { tangential: TangentialModel::History, rolling, cohesion: eepa_law::contact::Cohesion::Off, friction: rng.range(0.0, 1.0), rolling_friction: rng.range(0.0, 1.0) },
+            bodies: Bodies { delta, radius_i: ri, radius_j: rj, velocity_i: rng.vec(0.5), velocity_j: rng.vec(0.5), omega_i, omega_j, mass_i: 2e-6, mass_j: 2e-6 },
+            sub: SubModels { tangential: TangentialModel::History, rolling, cohesion: eepa_law::contact::Cohesion::Off, friction: rng.range(0.0, 1.0), rolling_friction: rng.range(0.0, 1.0), rolling_viscous_damping: 0.0 },
             history: [max_overlap, shear[0], shear[1], shear[2]],
             meff: rng.range(1e-7, 1e-6),
         }
