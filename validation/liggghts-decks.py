@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """LIGGGHTS' own tutorial decks (Debian's liggghts-doc) in LIGGGHTS 3.8 and in eepa-dem, side by side.
 
-    validation/liggghts-decks.py [--rounds N] [--work DIR] [--eepa-dem PATH] [--only NAME,...]
+    validation/liggghts-decks.py [--rounds N] [--twins K] [--work DIR] [--eepa-dem PATH] [--only NAME,...]
 
 For each deck eepa-dem runs (DECKS below) it runs, N interleaved rounds of: LIGGGHTS, eepa-dem
 (-threads 1, as LIGGGHTS runs serially), and LIGGGHTS on the deck's twin, whose insertion
@@ -20,9 +20,10 @@ region's lower x bound by 1e-12 relative instead. From the first round it reads:
     mesh dump.
 --only runs the named decks (e.g. `--only chute_wear`) and keeps the other rows of the last
 summary.csv.
-In the first round two more twins run (velocity times 1 − 2e-12 and 1 − 3e-12); the verdict is
-'agree' when eepa-dem's outcome lies within 3 σ of the mean of the four LIGGGHTS runs, for both
-quantities (z = (eepa-dem − mean) / σ is reported). Speed: the median of the
+In the first round more twins run (velocity times 1 − k·1e-12 up to k = K, `--twins`, default 3);
+the verdict is 'agree' when eepa-dem's outcome lies within 3 σ of the mean of the K + 1 LIGGGHTS
+runs, for every quantity (z = (eepa-dem − mean) / σ is reported, with the number of runs). A
+deck whose outcome scatters widely needs more runs for σ: `--only newModels --twins 15`. Speed: the median of the
 rounds' wall-clock ratio LIGGGHTS / eepa-dem. Writes validation/liggghts-decks.md's table
 (between its TABLE markers) and validation/results/liggghts-decks/summary.csv.
 """
@@ -55,8 +56,8 @@ DECKS = [
     ("packing", "in.packing", "hertz, insert/pack at rest, fix adapt grows every sphere by an atom-style variable"),
 ]
 ROOT = Path(__file__).resolve().parent.parent
-# LIGGGHTS twins of each deck (insertion velocity times 1 − k·1e-12, k = 1 … TWINS: slower, so that
-# insert/stream's interval, int(L / (dt |v_n|)), keeps its value).
+# LIGGGHTS twins of each deck by default (insertion velocity times 1 − k·1e-12, k = 1 … TWINS:
+# slower, so that insert/stream's interval, int(L / (dt |v_n|)), keeps its value).
 TWINS = 3
 
 
@@ -206,6 +207,7 @@ def identical_until(a, b):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--rounds", type=int, default=3)
+    ap.add_argument("--twins", type=int, default=TWINS, help="LIGGGHTS twins in the first round (the scatter of its outcome)")
     ap.add_argument("--work", default="/tmp/eepa-liggghts-decks")
     ap.add_argument("--eepa-dem", default=str(ROOT / "target/release/eepa-dem"))
     ap.add_argument("--only", default="", help="comma-separated deck names (e.g. chute_wear); the other rows come from the last summary.csv")
@@ -245,7 +247,7 @@ def main():
                 }
                 # More twins, for the scatter of LIGGGHTS' own outcome.
                 twins = [first["twin"]]
-                for k in range(2, TWINS + 1):
+                for k in range(2, args.twins + 1):
                     _, log_k = run(["liggghts"], folder, deck, work / name / f"twin{k}", twin=k)
                     twins.append(outcome(work / name / f"twin{k}", deck, log_k))
             print(f"{name} round {r + 1}: LIGGGHTS {t_l:.2f} s, eepa-dem {t_d:.2f} s, twin {t_t:.2f} s", file=sys.stderr)
@@ -253,7 +255,8 @@ def main():
         same_until, first_differ = positions_agree_until(work / name / "liggghts", work / name / "dem", deck)
         row = {"deck": f"{folder}/{deck}", "what": what, "positions_agree_to": same_until, "positions_first_differ": first_differ,
                "thermo_identical_to": identical_until(L["rows"], D["rows"]),
-               "twin_identical_to": identical_until(L["rows"], T["rows"]), "speed_ratio": statistics.median(ratios)}
+               "twin_identical_to": identical_until(L["rows"], T["rows"]), "speed_ratio": statistics.median(ratios),
+               "liggghts_runs": 1 + len(twins)}
         for q in ("height", "ke", "wear"):
             if q not in L:
                 row[f"{q}_liggghts"] = row[f"{q}_dem"] = row[f"{q}_twin"] = row[f"{q}_liggghts_mean"] = row[f"{q}_liggghts_sigma"] = row[f"{q}_z"] = None
@@ -272,12 +275,12 @@ def main():
         w = csv.DictWriter(f, fieldnames=fields)
         w.writeheader()
         w.writerows(results)
-    lines = [f"| deck | models | every sphere in place to step | thermo identical to step (twin) | bed mean height, mm: LIGGGHTS {TWINS + 1} runs mean ± σ / eepa-dem (z) | kinetic energy (last 10 rows), J: LIGGGHTS mean ± σ / eepa-dem (z) | wear, Σ over the mesh: LIGGGHTS mean ± σ / eepa-dem (z) | verdict | speed LIGGGHTS / eepa-dem |",
+    lines = [f"| deck | models | every sphere in place to step | thermo identical to step (twin) | bed mean height, mm: LIGGGHTS mean ± σ (runs) / eepa-dem (z) | kinetic energy (last 10 rows), J: LIGGGHTS mean ± σ / eepa-dem (z) | wear, Σ over the mesh: LIGGGHTS mean ± σ / eepa-dem (z) | verdict | speed LIGGGHTS / eepa-dem |",
              "|---|---|---|---|---|---|---|---|---|"]
     for r in results:
         lines.append(
             f"| `{r['deck']}` | {r['what']} | {r['positions_agree_to']} | {r['thermo_identical_to']} ({r['twin_identical_to']}) | "
-            f"{1e3 * r['height_liggghts_mean']:.3f} ± {1e3 * r['height_liggghts_sigma']:.3f} / {1e3 * r['height_dem']:.3f} ({z_text(r['height_z'])}) | "
+            f"{1e3 * r['height_liggghts_mean']:.3f} ± {1e3 * r['height_liggghts_sigma']:.3f} ({r.get('liggghts_runs') or TWINS + 1}) / {1e3 * r['height_dem']:.3f} ({z_text(r['height_z'])}) | "
             f"{r['ke_liggghts_mean']:.4g} ± {r['ke_liggghts_sigma']:.2g} / {r['ke_dem']:.4g} ({z_text(r['ke_z'])}) | {wear_cell(r)} | {r['verdict']} | {r['speed_ratio']:.2f}× |"
         )
     doc = ROOT / "validation/liggghts-decks.md"

@@ -135,6 +135,47 @@ fn a_bed_poured_into_a_periodic_box_matches_liggghts_bit_for_bit() {
     assert_identical(dir.path(), "periodic pour");
 }
 
+/// A block of 1152 spheres on a lattice 1 % tighter than their diameter (12 × 12 × 8 in a box
+/// periodic in x and y, the rows shifted a little so that the lattice is not symmetric),
+/// springing apart and falling on a floor: its pair list is several blocks of eepa-dem's
+/// force loop long (evaluated in parallel), and each sphere's contacts must still be summed
+/// in LIGGGHTS' order, bit for bit.
+fn lattice(file: &str) -> String {
+    let mut atoms = String::new();
+    for a in 0..12 {
+        for b in 0..12 {
+            for c in 0..8 {
+                let x = -0.006 + 0.00099 * a as f64 + 0.00002 * (c % 3) as f64;
+                let y = -0.006 + 0.00099 * b as f64 + 0.00003 * (a % 2) as f64;
+                let z = 0.0006 + 0.00099 * c as f64;
+                atoms += &format!("create_atoms {} single {x:e} {y:e} {z:e} units box\n", 1 + (a + b + c) % 2);
+            }
+        }
+    }
+    format!(
+        "atom_style granular\natom_modify map array\nboundary p p m\nnewton off\ncommunicate single vel yes\nunits si\nhard_particles yes\n\
+         region domain block -0.006 0.006 -0.006 0.006 0 0.012 units box\ncreate_box 2 domain\n\
+         neighbor 0.0002 bin\nneigh_modify delay 0\ntimestep 1e-6\n{HERTZ}\
+         fix wall all wall/gran model hertz tangential history rolling_friction cdt primitive type 2 zplane 0\n\
+         {atoms}set group all diameter 0.001 density 2500\nvelocity all set 0.05 -0.03 0 units box\n\
+         fix grav all gravity 9.81 vector 0 0 -1\nfix integr all nve/sphere\n{}run 20000\n",
+        outputs(file, 200)
+    )
+}
+
+#[test]
+fn a_lattice_whose_pair_list_spans_several_force_blocks_matches_liggghts_bit_for_bit() {
+    let dir = tempfile::tempdir().unwrap();
+    run_liggghts(dir.path(), &lattice("dump.liggghts"));
+    run_dem(dir.path(), &lattice("dump.dem"));
+    // Contacts at the first dump (contact/atom counts each at both spheres).
+    let counts = read_dump(&dir.path().join("dump.dem.c"));
+    let contacts: f64 = counts.iter().filter(|(k, _)| k.0 == 0).map(|(_, r)| r[0]).sum::<f64>() / 2.0;
+    println!("lattice: {contacts} contacts at step 0");
+    assert!(contacts > 2.0 * eepa_dem::step::contacts::BLOCK_PAIRS as f64, "only {contacts} contacts: the list is not several blocks long");
+    assert_identical(dir.path(), "lattice");
+}
+
 #[test]
 fn a_periodic_run_resumed_from_a_restart_gives_the_uninterrupted_bits() {
     let dir = tempfile::tempdir().unwrap();

@@ -565,6 +565,20 @@ impl Mesh {
         true
     }
 
+    /// Whether a sphere may touch triangle `t` now: not if its centre lies outside the
+    /// triangle's bounding sphere or farther from its plane than its radius. Both bounds are
+    /// widened by 1e-6 of themselves, far beyond the round-off between a moved mesh's centres
+    /// and nodes, so that a sphere this rejects is one [`Self::resolve`] finds apart too: the
+    /// cheap test spares the full one for the many candidates a long skin lists.
+    #[inline]
+    pub fn may_touch(&self, t: usize, centre: Vec3, radius: f64) -> bool {
+        const WIDEN: f64 = 1.0 + 1e-6;
+        let tri = &self.tris[t];
+        let d = sub(centre, tri.center);
+        let reach = (tri.r_bound + radius) * WIDEN;
+        dot(d, d) <= reach * reach && dot(tri.normal, d).abs() <= radius * WIDEN
+    }
+
     /// Nearest point of triangle `t` to a sphere (`resolveTriSphereContactBary`, skipping
     /// inactive edges and corners).
     pub fn resolve(&self, t: usize, centre: Vec3, radius: f64) -> TriContact {
@@ -1110,6 +1124,31 @@ mod tests {
         assert_eq!((c0.bary_sign, c1.bary_sign), (7, 7));
         assert!((c0.gap + 0.1).abs() < 1e-15);
         assert!(m.coplanar_node_neighbours(0, 1));
+    }
+
+    /// The cheap pre-test never rejects a sphere the full test finds touching, and rejects
+    /// most of those far off (a lattice of centres around the square, three radii).
+    #[test]
+    fn may_touch_rejects_only_spheres_resolve_finds_apart() {
+        let m = square();
+        let (mut rejected, mut total) = (0, 0);
+        for radius in [0.05, 0.3, 1.0] {
+            for ix in -30..=30 {
+                for iy in -30..=30 {
+                    for iz in -12..=12 {
+                        let c = [ix as f64 * 0.1, iy as f64 * 0.1, iz as f64 * 0.1];
+                        for t in 0..2 {
+                            total += 1;
+                            if !m.may_touch(t, c, radius) {
+                                rejected += 1;
+                                assert!(m.resolve(t, c, radius).gap > 0.0, "triangle {t}, centre {c:?}, radius {radius}");
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        assert!(rejected > total / 2, "{rejected} of {total} rejected");
     }
 
     #[test]

@@ -44,25 +44,21 @@ pub struct PairContacts {
     pub active: Vec<bool>,
     /// The pair list cut into blocks for the force loop (see `force::pair_forces`).
     pub blocks: Vec<Block>,
+    /// Scratch of the force loop with more than one block: each overlapping pair's output
+    /// (and rolling-bound shares), summed particle by particle afterwards.
+    pub outputs: Vec<PairOutput>,
+    pub output_bounds: Vec<[f64; 2]>,
     /// For particle p, `incidence[incidence_start[p]..incidence_start[p+1]]` lists its pairs in
     /// ascending order, as `2·k` (p is i of pair k) or `2·k + 1` (p is j).
     pub incidence_start: Vec<u32>,
     pub incidence: Vec<u32>,
 }
 
-/// A run of consecutive listed pairs that the force loop sums on its own.
+/// A run of consecutive listed pairs that the force loop evaluates on its own.
 #[derive(Clone, Debug, Default)]
 pub struct Block {
     /// Its pairs, `pairs[range]` of the list.
     pub pairs: std::ops::Range<usize>,
-    /// The particle indices its pairs touch lie in this range.
-    pub touches: std::ops::Range<usize>,
-    /// Force and torque sums by particle index, valid over `touches` (unused by block 0,
-    /// which sums straight into the particles' arrays).
-    pub force: Vec<Vec3>,
-    pub torque: Vec<Vec3>,
-    /// Rolling-bound sums by particle index (implicit rolling models only), as `force`.
-    pub bound: Vec<f64>,
     /// Scratch: the block's overlapping pairs in the current evaluation.
     pub hits: Vec<u32>,
 }
@@ -76,10 +72,7 @@ pub fn blocks(pairs: &[[u32; 2]], target: usize) -> Vec<Block> {
     for b in 0..count {
         let end = pairs.len() * (b + 1) / count;
         let range = start..end;
-        let slice = &pairs[range.clone()];
-        let first = slice.first().map_or(0, |p| p[0] as usize);
-        let last = slice.iter().map(|p| p[1] as usize).max().map_or(first, |m| m + 1);
-        out.push(Block { pairs: range, touches: first..last, force: Vec::new(), torque: Vec::new(), bound: Vec::new(), hits: Vec::new() });
+        out.push(Block { pairs: range, hits: Vec::new() });
         start = end;
     }
     out

@@ -517,7 +517,7 @@ pub fn pair_constants<K: ContactKernel>(kernel: &K, p: ParticleView, contacts: &
     }));
 }
 
-/// One block's share of the pair arrays, and where its sums go (indexed by particle).
+/// One block's share of the pair arrays, and where its contacts go.
 struct BlockWork<'a> {
     pairs: &'a [[u32; 2]],
     constants: &'a [PairConstants],
@@ -525,10 +525,40 @@ struct BlockWork<'a> {
     touched: &'a mut [bool],
     active: &'a mut [bool],
     hits: &'a mut Vec<u32>,
-    force: &'a mut [Vec3],
-    torque: &'a mut [Vec3],
-    /// Rolling-bound sums (length n with an implicit rolling model, else empty).
-    bound: &'a mut [f64],
+    sink: Sink<'a>,
+}
+
+/// Where a block puts each overlapping pair's output.
+enum Sink<'a> {
+    /// Summed into the particles' arrays (by particle index) in the block's pair order: the
+    /// one block of a short list. `bound` has length n with an implicit rolling model, else 0.
+    Sum { force: &'a mut [Vec3], torque: &'a mut [Vec3], bound: &'a mut [f64] },
+    /// Kept by pair (the block's share of `PairContacts::outputs`), for [`gather`] to sum
+    /// particle by particle; `bounds` is empty without an implicit rolling model.
+    Keep { outputs: &'a mut [PairOutput], bounds: &'a mut [[f64; 2]] },
+}
+
+impl Sink<'_> {
+    /// Pair `k` of the block (particles i and j, both below the arrays' length n) gives `o`
+    /// and the rolling-bound shares `(bi, bj)`.
+    #[inline(always)]
+    fn put(&mut self, k: usize, i: usize, j: usize, o: &PairOutput, (bi, bj): (f64, f64)) {
+        match self {
+            Sink::Sum { force, torque, bound } => {
+                add_pair(force, torque, i, j, o);
+                if !bound.is_empty() {
+                    bound[i] += bi;
+                    bound[j] += bj;
+                }
+            }
+            Sink::Keep { outputs, bounds } => {
+                outputs[k] = *o;
+                if !bounds.is_empty() {
+                    bounds[k] = [bi, bj];
+                }
+            }
+        }
+    }
 }
 
 /// Whether an evaluation of `kernel` runs batched: the kernel has a batched form, the shear
@@ -542,11 +572,10 @@ fn runs_batched<K: ContactKernel, T: Tally<K>>(kernel: &K, update: bool, stride:
 /// The contacts of one block, summed in ascending pair order into its accumulators, with
 /// batches of `X::N` contacts where the kernel has a batched form.
 #[inline(always)]
-fn block_forces<X: batch::Lanes, K: ContactKernel, T: Tally<K>>(kernel: &K, p: &ParticleView, n: usize, stride: usize, w: BlockWork, dt: f64, update: bool, tally: &mut T) {
-    let BlockWork { pairs, constants, history, touched, active, hits, force, torque, bound } = w;
-    let (force, torque) = (&mut force[..n], &mut torque[..n]);
-    let implicit = !bound.is_empty();
-    let bound = &mut bound[..if implicit { n } else { 0 }];
+fn block_forces<X: batch::Lanes, K: ContactKernel, T: Tally<K>>(kernel: &K, p: &ParticleView, stride: usize, w: BlockWork, dt: f64, update: bool, tally: &mut T) {
+    let BlockWork { pairs, constants, history, touched, active, hits, mut sink } = w;
+    // The view is trimmed: every array has this length.
+    let n = p.x.len();
     let hits = touching_pairs(p, pairs, active, hits);
     let mut scalar_from = 0;
     // The batched form has no per-contact kinematics to show a tally: it runs untallied only.
@@ -600,12 +629,7 @@ fn block_forces<X: batch::Lanes, K: ContactKernel, T: Tally<K>>(kernel: &K, p: &
                     h[0] = max_overlap[l];
                     h[1..4].copy_from_slice(&[s[0][l], s[1][l], s[2][l]]);
                     let out = PairOutput { force: [f[0][l], f[1][l], f[2][l]], torque_i: [ti[0][l], ti[1][l], ti[2][l]], torque_j: [tj[0][l], tj[1][l], tj[2][l]] };
-                    // SAFETY: i, j < n (see above); `force` and `torque` have length n.
-                    unsafe { add_pair_unchecked(force, torque, i, j, &out) };
-                    if implicit {
-                        bound[i] += bound_i[l];
-                        bound[j] += bound_j[l];
-                    }
+                    sink.put(k, i, j, &out, (bound_i[l], bound_j[l]));
                 }
             } else {
                 // An edge case in some lane (coincident centres, zero overlap): one by one.
@@ -613,11 +637,7 @@ fn block_forces<X: batch::Lanes, K: ContactKernel, T: Tally<K>>(kernel: &K, p: &
                     let (k, (i, j)) = (ks[l], ij[l]);
                     touched[k] = true;
                     let fc = contact(kernel, p, pairs[k], constants[k], &mut history[k * stride..(k + 1) * stride], dt, update, tally);
-                    add_pair(force, torque, i, j, &PairOutput { force: fc.force_i, torque_i: fc.torque_i, torque_j: fc.torque_j });
-                    if implicit {
-                        bound[i] += fc.rolling_bound_i;
-                        bound[j] += fc.rolling_bound_j;
-                    }
+                    sink.put(k, i, j, &PairOutput { force: fc.force_i, torque_i: fc.torque_i, torque_j: fc.torque_j }, (fc.rolling_bound_i, fc.rolling_bound_j));
                 }
             }
         }
@@ -630,34 +650,30 @@ fn block_forces<X: batch::Lanes, K: ContactKernel, T: Tally<K>>(kernel: &K, p: &
         assert!(i < n && j < n);
         touched[k] = true;
         let fc = contact(kernel, p, pair, constants[k], &mut history[k * stride..(k + 1) * stride], dt, update, tally);
-        add_pair(force, torque, i, j, &PairOutput { force: fc.force_i, torque_i: fc.torque_i, torque_j: fc.torque_j });
-        if implicit {
-            bound[i] += fc.rolling_bound_i;
-            bound[j] += fc.rolling_bound_j;
-        }
+        sink.put(k, i, j, &PairOutput { force: fc.force_i, torque_i: fc.torque_i, torque_j: fc.torque_j }, (fc.rolling_bound_i, fc.rolling_bound_j));
     }
 }
 
 /// [`block_forces`] with the widest lanes this CPU runs: four (AVX) where the kernel has a
 /// batched form and the CPU has AVX, else two (SSE2).
 #[inline(always)]
-fn block_forces_widest<K: ContactKernel, T: Tally<K>>(wide: bool, kernel: &K, p: &ParticleView, n: usize, stride: usize, w: BlockWork, dt: f64, update: bool, tally: &mut T) {
+fn block_forces_widest<K: ContactKernel, T: Tally<K>>(wide: bool, kernel: &K, p: &ParticleView, stride: usize, w: BlockWork, dt: f64, update: bool, tally: &mut T) {
     #[cfg(target_arch = "x86_64")]
     if wide {
         // SAFETY: `wide` is `batch::wide_lanes()`: this CPU has AVX.
-        unsafe { block_forces_avx(kernel, p, n, stride, w, dt, update, tally) };
+        unsafe { block_forces_avx(kernel, p, stride, w, dt, update, tally) };
         return;
     }
     let _ = wide;
-    block_forces::<batch::L2, K, T>(kernel, p, n, stride, w, dt, update, tally)
+    block_forces::<batch::L2, K, T>(kernel, p, stride, w, dt, update, tally)
 }
 
 /// [`block_forces`] with four lanes, compiled for AVX (no FMA: the same bits as scalar code).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
 #[allow(clippy::too_many_arguments)]
-fn block_forces_avx<K: ContactKernel, T: Tally<K>>(kernel: &K, p: &ParticleView, n: usize, stride: usize, w: BlockWork, dt: f64, update: bool, tally: &mut T) {
-    block_forces::<batch::L4, K, T>(kernel, p, n, stride, w, dt, update, tally)
+fn block_forces_avx<K: ContactKernel, T: Tally<K>>(kernel: &K, p: &ParticleView, stride: usize, w: BlockWork, dt: f64, update: bool, tally: &mut T) {
+    block_forces::<batch::L4, K, T>(kernel, p, stride, w, dt, update, tally)
 }
 
 /// [`add_pair`] without bounds checks.
@@ -691,31 +707,48 @@ fn add_pair(force: &mut [Vec3], torque: &mut [Vec3], i: usize, j: usize, o: &Pai
 
 /// The pair style's forces, added to `f` and `torque` (which hold zeros: pair forces come
 /// first in a step), and with an implicit rolling model each particle's rolling-bound share
-/// to `bound` (zeros; empty otherwise), summed in the same block order.
+/// to `bound` (zeros; empty otherwise).
 ///
-/// The summation order is fixed by the pair list alone, never by the thread count, so every
-/// thread count gives the same bits: the list is cut into blocks of about [`BLOCK_PAIRS`](crate::step::contacts::BLOCK_PAIRS)
-/// pairs ([`PairContacts::blocks`]); block 0 sums into `f` and `torque` directly, every other
-/// block into its own buffer (all zeros between evaluations), in ascending pair order;
-/// the buffers are then added to `f` and `torque` in block order. Blocks run in parallel when
-/// rayon has more than one thread and the tally records nothing; a deck of fewer than
-/// [`BLOCK_PAIRS`](crate::step::contacts::BLOCK_PAIRS) pairs has one block and LIGGGHTS' own order (each particle's pairs in list
-/// order). A recording `tally` (the energy ledger) sees every contact, block by block in order.
+/// Each particle's contacts are summed in the pair list's order, LIGGGHTS' order (its pair
+/// loop adds each contact to both spheres as it goes), whatever the list's length and the
+/// thread count. A list of up to [`BLOCK_PAIRS`](crate::step::contacts::BLOCK_PAIRS) pairs is one
+/// block, evaluated and summed as it goes. A longer one is cut into blocks
+/// ([`PairContacts::blocks`], a function of the list alone) that are evaluated in parallel
+/// when rayon has more than one thread and the tally records nothing; they keep each pair's
+/// output, and [`gather`] then sums every particle's in ascending pair order (its incidence
+/// list). A recording `tally` (the energy ledger) sees every contact, block by block in order.
 #[allow(clippy::too_many_arguments)]
 pub fn pair_forces<K: ContactKernel, T: Tally<K>>(kernel: &K, p: ParticleView, contacts: &mut PairContacts, f: &mut [Vec3], torque: &mut [Vec3], bound: &mut [f64], dt: f64, update: bool, tally: &mut T) {
     let (p, n) = p.trimmed();
     let implicit = !bound.is_empty();
     assert!(!implicit || bound.len() == n, "rolling bounds of {} particles, but {n} particles", bound.len());
     let stride = contacts.stride;
-    let PairContacts { pairs, constants, history, touched, active, blocks, .. } = contacts;
+    let PairContacts { pairs, constants, history, touched, active, blocks, outputs, output_bounds, incidence_start, incidence, .. } = contacts;
     let f = &mut f[..n];
     let torque = &mut torque[..n];
+    let wide = runs_batched::<K, T>(kernel, update, stride) && batch::wide_lanes();
+    if blocks.len() == 1 {
+        let w = BlockWork {
+            pairs,
+            constants,
+            history,
+            touched,
+            active,
+            hits: &mut blocks[0].hits,
+            sink: Sink::Sum { force: f, torque, bound },
+        };
+        block_forces_widest(wide, kernel, &p, stride, w, dt, update, tally);
+        return;
+    }
+    // Scratch for every pair's output: only the overlapping pairs' are written and read.
+    outputs.resize(pairs.len(), PairOutput::default());
+    output_bounds.resize(if implicit { pairs.len() } else { 0 }, [0.0; 2]);
     // Cut every per-pair array at the block boundaries.
     let mut work = Vec::with_capacity(blocks.len());
     {
         let (mut pairs, mut constants) = (&pairs[..], &constants[..]);
         let (mut history, mut touched, mut active) = (&mut history[..], &mut touched[..], &mut active[..]);
-        let mut direct = Some((&mut *f, &mut *torque, &mut *bound));
+        let (mut outputs, mut bounds) = (&mut outputs[..], &mut output_bounds[..]);
         for block in blocks.iter_mut() {
             let len = block.pairs.len();
             let (bp, rp) = pairs.split_at(len);
@@ -723,43 +756,68 @@ pub fn pair_forces<K: ContactKernel, T: Tally<K>>(kernel: &K, p: ParticleView, c
             let (bh, rh) = std::mem::take(&mut history).split_at_mut(len * stride);
             let (bt, rt) = std::mem::take(&mut touched).split_at_mut(len);
             let (ba, ra) = std::mem::take(&mut active).split_at_mut(len);
-            (pairs, constants, history, touched, active) = (rp, rc, rh, rt, ra);
-            let (force, torque, bound) = match direct.take() {
-                Some((f, t, b)) => (f, t, b),
-                None => {
-                    // Zeros: new entries are, and the sums below clear what they add.
-                    block.force.resize(n, [0.0; 3]);
-                    block.torque.resize(n, [0.0; 3]);
-                    block.bound.resize(if implicit { n } else { 0 }, 0.0);
-                    (&mut block.force[..], &mut block.torque[..], &mut block.bound[..])
-                }
-            };
-            work.push(BlockWork { pairs: bp, constants: bc, history: bh, touched: bt, active: ba, hits: &mut block.hits, force, torque, bound });
+            let (bo, ro) = std::mem::take(&mut outputs).split_at_mut(len);
+            let (bb, rb) = std::mem::take(&mut bounds).split_at_mut(if implicit { len } else { 0 });
+            (pairs, constants, history, touched, active, outputs, bounds) = (rp, rc, rh, rt, ra, ro, rb);
+            let sink = Sink::Keep { outputs: bo, bounds: bb };
+            work.push(BlockWork { pairs: bp, constants: bc, history: bh, touched: bt, active: ba, hits: &mut block.hits, sink });
         }
     }
-    let wide = runs_batched::<K, T>(kernel, update, stride) && batch::wide_lanes();
-    if !T::RECORDS && work.len() > 1 && rayon::current_num_threads() > 1 {
-        work.into_par_iter().for_each(|w| block_forces_widest(wide, kernel, &p, n, stride, w, dt, update, &mut ()));
+    let parallel = !T::RECORDS && rayon::current_num_threads() > 1;
+    if parallel {
+        work.into_par_iter().for_each(|w| block_forces_widest(wide, kernel, &p, stride, w, dt, update, &mut ()));
     } else {
         for w in work {
-            block_forces_widest(wide, kernel, &p, n, stride, w, dt, update, tally);
+            block_forces_widest(wide, kernel, &p, stride, w, dt, update, tally);
         }
     }
-    // Each block's sums added and cleared in one pass (a block writes only within `touches`),
-    // so that its buffers hold zeros for the next evaluation without a separate fill.
-    for block in blocks.iter_mut().skip(1) {
-        let range = block.touches.clone();
-        for ((fq, tq), (bf, bt)) in f[range.clone()].iter_mut().zip(&mut torque[range.clone()]).zip(block.force[range.clone()].iter_mut().zip(&mut block.torque[range])) {
-            for d in 0..3 {
-                fq[d] += bf[d];
-                tq[d] += bt[d];
+    let sums = Sums { outputs, bounds: output_bounds, active, incidence_start, incidence };
+    gather(&sums, f, torque, bound, parallel);
+}
+
+/// What [`gather`] reads: the pairs' outputs and which pairs overlapped, and each particle's
+/// pairs in ascending order.
+struct Sums<'a> {
+    outputs: &'a [PairOutput],
+    bounds: &'a [[f64; 2]],
+    active: &'a [bool],
+    incidence_start: &'a [u32],
+    incidence: &'a [u32],
+}
+
+/// Every particle's overlapping pairs added to its force and torque (and rolling bound) in
+/// ascending pair order: the sums a sequential pair loop makes, particle by particle.
+fn gather(s: &Sums, f: &mut [Vec3], torque: &mut [Vec3], bound: &mut [f64], parallel: bool) {
+    // Particles added since the last build have no pairs.
+    let listed = s.incidence_start.len().saturating_sub(1).min(f.len());
+    let pairs_of = |q: usize| s.incidence[s.incidence_start[q] as usize..s.incidence_start[q + 1] as usize].iter().map(|&e| ((e >> 1) as usize, e & 1 == 1));
+    let one = |q: usize, fq: &mut Vec3, tq: &mut Vec3| {
+        for (k, as_j) in pairs_of(q) {
+            if !s.active[k] {
+                continue;
             }
-            (*bf, *bt) = ([0.0; 3], [0.0; 3]);
+            let o = &s.outputs[k];
+            let t = if as_j { &o.torque_j } else { &o.torque_i };
+            for d in 0..3 {
+                fq[d] += if as_j { -o.force[d] } else { o.force[d] };
+                tq[d] += t[d];
+            }
         }
-        if implicit {
-            for (b, bb) in bound[block.touches.clone()].iter_mut().zip(&mut block.bound[block.touches.clone()]) {
-                *b += *bb;
-                *bb = 0.0;
+    };
+    let (f, torque) = (&mut f[..listed], &mut torque[..listed]);
+    if parallel {
+        f.par_iter_mut().zip(torque.par_iter_mut()).enumerate().with_min_len(1024).for_each(|(q, (fq, tq))| one(q, fq, tq));
+    } else {
+        for (q, (fq, tq)) in f.iter_mut().zip(torque.iter_mut()).enumerate() {
+            one(q, fq, tq);
+        }
+    }
+    if !bound.is_empty() {
+        for (q, b) in bound[..listed].iter_mut().enumerate() {
+            for (k, as_j) in pairs_of(q) {
+                if s.active[k] {
+                    *b += s.bounds[k][as_j as usize];
+                }
             }
         }
     }

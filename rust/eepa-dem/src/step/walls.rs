@@ -83,6 +83,9 @@ pub fn mesh_wall<K: ContactKernel, T: Tally<K>>(
     }
     for &(t, i) in candidates {
         let (t, i) = (t as usize, i as usize);
+        if !mesh.may_touch(t, p.x[i], p.radius[i]) {
+            continue;
+        }
         let tc: TriContact = mesh.resolve(t, p.x[i], p.radius[i]);
         if tc.gap > 0.0 {
             continue;
