@@ -530,11 +530,11 @@ struct BlockWork<'a> {
 
 /// Where a block puts each overlapping pair's output.
 enum Sink<'a> {
-    /// Summed into the particles' arrays (by particle index) in the block's pair order: the
-    /// one block of a short list. `bound` has length n with an implicit rolling model, else 0.
+    /// Added to the particles' arrays (by particle index) in the block's pair order, the blocks
+    /// one after the other. `bound` has length n with an implicit rolling model, else 0.
     Sum { force: &'a mut [Vec3], torque: &'a mut [Vec3], bound: &'a mut [f64] },
-    /// Kept by pair (the block's share of `PairContacts::outputs`), for [`gather`] to sum
-    /// particle by particle; `bounds` is empty without an implicit rolling model.
+    /// Kept by pair (the block's share of `PairContacts::outputs`), to be added in list order
+    /// after the parallel blocks; `bounds` is empty without an implicit rolling model.
     Keep { outputs: &'a mut [PairOutput], bounds: &'a mut [[f64; 2]] },
 }
 
@@ -569,10 +569,11 @@ fn runs_batched<K: ContactKernel, T: Tally<K>>(kernel: &K, update: bool, stride:
     update && kernel.batched() && !T::RECORDS && stride >= 4
 }
 
-/// The contacts of one block, summed in ascending pair order into its accumulators, with
-/// batches of `X::N` contacts where the kernel has a batched form.
+/// The contacts of one block, in ascending pair order, with batches of `X::N` contacts where
+/// the kernel has a batched form; returns how many overlapped (the first entries of the
+/// block's `hits`).
 #[inline(always)]
-fn block_forces<X: batch::Lanes, K: ContactKernel, T: Tally<K>>(kernel: &K, p: &ParticleView, stride: usize, w: BlockWork, dt: f64, update: bool, tally: &mut T) {
+fn block_forces<X: batch::Lanes, K: ContactKernel, T: Tally<K>>(kernel: &K, p: &ParticleView, stride: usize, w: BlockWork, dt: f64, update: bool, tally: &mut T) -> usize {
     let BlockWork { pairs, constants, history, touched, active, hits, mut sink } = w;
     // The view is trimmed: every array has this length.
     let n = p.x.len();
@@ -652,17 +653,17 @@ fn block_forces<X: batch::Lanes, K: ContactKernel, T: Tally<K>>(kernel: &K, p: &
         let fc = contact(kernel, p, pair, constants[k], &mut history[k * stride..(k + 1) * stride], dt, update, tally);
         sink.put(k, i, j, &PairOutput { force: fc.force_i, torque_i: fc.torque_i, torque_j: fc.torque_j }, (fc.rolling_bound_i, fc.rolling_bound_j));
     }
+    hits.len()
 }
 
 /// [`block_forces`] with the widest lanes this CPU runs: four (AVX) where the kernel has a
 /// batched form and the CPU has AVX, else two (SSE2).
 #[inline(always)]
-fn block_forces_widest<K: ContactKernel, T: Tally<K>>(wide: bool, kernel: &K, p: &ParticleView, stride: usize, w: BlockWork, dt: f64, update: bool, tally: &mut T) {
+fn block_forces_widest<K: ContactKernel, T: Tally<K>>(wide: bool, kernel: &K, p: &ParticleView, stride: usize, w: BlockWork, dt: f64, update: bool, tally: &mut T) -> usize {
     #[cfg(target_arch = "x86_64")]
     if wide {
         // SAFETY: `wide` is `batch::wide_lanes()`: this CPU has AVX.
-        unsafe { block_forces_avx(kernel, p, stride, w, dt, update, tally) };
-        return;
+        return unsafe { block_forces_avx(kernel, p, stride, w, dt, update, tally) };
     }
     let _ = wide;
     block_forces::<batch::L2, K, T>(kernel, p, stride, w, dt, update, tally)
@@ -672,7 +673,7 @@ fn block_forces_widest<K: ContactKernel, T: Tally<K>>(wide: bool, kernel: &K, p:
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
 #[allow(clippy::too_many_arguments)]
-fn block_forces_avx<K: ContactKernel, T: Tally<K>>(kernel: &K, p: &ParticleView, stride: usize, w: BlockWork, dt: f64, update: bool, tally: &mut T) {
+fn block_forces_avx<K: ContactKernel, T: Tally<K>>(kernel: &K, p: &ParticleView, stride: usize, w: BlockWork, dt: f64, update: bool, tally: &mut T) -> usize {
     block_forces::<batch::L4, K, T>(kernel, p, stride, w, dt, update, tally)
 }
 
@@ -709,40 +710,30 @@ fn add_pair(force: &mut [Vec3], torque: &mut [Vec3], i: usize, j: usize, o: &Pai
 /// first in a step), and with an implicit rolling model each particle's rolling-bound share
 /// to `bound` (zeros; empty otherwise).
 ///
-/// Each particle's contacts are summed in the pair list's order, LIGGGHTS' order (its pair
-/// loop adds each contact to both spheres as it goes), whatever the list's length and the
-/// thread count. A list of up to [`BLOCK_PAIRS`](crate::step::contacts::BLOCK_PAIRS) pairs is one
-/// block, evaluated and summed as it goes. A longer one is cut into blocks
-/// ([`PairContacts::blocks`], a function of the list alone) that are evaluated in parallel
-/// when rayon has more than one thread and the tally records nothing; they keep each pair's
-/// output, and [`gather`] then sums every particle's in ascending pair order (its incidence
-/// list). A recording `tally` (the energy ledger) sees every contact, block by block in order.
+/// Every contact is added to its two spheres in the pair list's order, as LIGGGHTS' pair
+/// loop adds them, whatever the list's length and the thread count. The list is cut into
+/// blocks of about [`BLOCK_PAIRS`](crate::step::contacts::BLOCK_PAIRS) pairs
+/// ([`PairContacts::blocks`], a function of the list alone). On one thread (or with a
+/// recording `tally`, the energy ledger, which sees every contact in order) the blocks run
+/// one after the other, each adding its contacts as it goes. On more, they are evaluated in
+/// parallel and keep each overlapping pair's output; the outputs are then added in list
+/// order.
 #[allow(clippy::too_many_arguments)]
 pub fn pair_forces<K: ContactKernel, T: Tally<K>>(kernel: &K, p: ParticleView, contacts: &mut PairContacts, f: &mut [Vec3], torque: &mut [Vec3], bound: &mut [f64], dt: f64, update: bool, tally: &mut T) {
     let (p, n) = p.trimmed();
     let implicit = !bound.is_empty();
     assert!(!implicit || bound.len() == n, "rolling bounds of {} particles, but {n} particles", bound.len());
     let stride = contacts.stride;
-    let PairContacts { pairs, constants, history, touched, active, blocks, outputs, output_bounds, incidence_start, incidence, .. } = contacts;
+    let PairContacts { pairs, constants, history, touched, active, blocks, outputs, output_bounds, .. } = contacts;
     let f = &mut f[..n];
     let torque = &mut torque[..n];
     let wide = runs_batched::<K, T>(kernel, update, stride) && batch::wide_lanes();
-    if blocks.len() == 1 {
-        let w = BlockWork {
-            pairs,
-            constants,
-            history,
-            touched,
-            active,
-            hits: &mut blocks[0].hits,
-            sink: Sink::Sum { force: f, torque, bound },
-        };
-        block_forces_widest(wide, kernel, &p, stride, w, dt, update, tally);
-        return;
+    let parallel = !T::RECORDS && blocks.len() > 1 && rayon::current_num_threads() > 1;
+    if parallel {
+        // Scratch for every pair's output: only the overlapping pairs' are written and read.
+        outputs.resize(pairs.len(), PairOutput::default());
+        output_bounds.resize(if implicit { pairs.len() } else { 0 }, [0.0; 2]);
     }
-    // Scratch for every pair's output: only the overlapping pairs' are written and read.
-    outputs.resize(pairs.len(), PairOutput::default());
-    output_bounds.resize(if implicit { pairs.len() } else { 0 }, [0.0; 2]);
     // Cut every per-pair array at the block boundaries.
     let mut work = Vec::with_capacity(blocks.len());
     {
@@ -756,67 +747,78 @@ pub fn pair_forces<K: ContactKernel, T: Tally<K>>(kernel: &K, p: ParticleView, c
             let (bh, rh) = std::mem::take(&mut history).split_at_mut(len * stride);
             let (bt, rt) = std::mem::take(&mut touched).split_at_mut(len);
             let (ba, ra) = std::mem::take(&mut active).split_at_mut(len);
-            let (bo, ro) = std::mem::take(&mut outputs).split_at_mut(len);
-            let (bb, rb) = std::mem::take(&mut bounds).split_at_mut(if implicit { len } else { 0 });
-            (pairs, constants, history, touched, active, outputs, bounds) = (rp, rc, rh, rt, ra, ro, rb);
-            let sink = Sink::Keep { outputs: bo, bounds: bb };
-            work.push(BlockWork { pairs: bp, constants: bc, history: bh, touched: bt, active: ba, hits: &mut block.hits, sink });
+            (pairs, constants, history, touched, active) = (rp, rc, rh, rt, ra);
+            let sink = if parallel {
+                let (bo, ro) = std::mem::take(&mut outputs).split_at_mut(len);
+                let (bb, rb) = std::mem::take(&mut bounds).split_at_mut(if implicit { len } else { 0 });
+                (outputs, bounds) = (ro, rb);
+                Sink::Keep { outputs: bo, bounds: bb }
+            } else {
+                Sink::Sum { force: &mut [], torque: &mut [], bound: &mut [] }
+            };
+            work.push((BlockWork { pairs: bp, constants: bc, history: bh, touched: bt, active: ba, hits: &mut block.hits, sink }, block.pairs.start));
         }
     }
-    let parallel = !T::RECORDS && rayon::current_num_threads() > 1;
-    if parallel {
-        work.into_par_iter().for_each(|w| block_forces_widest(wide, kernel, &p, stride, w, dt, update, &mut ()));
-    } else {
-        for w in work {
+    if !parallel {
+        for (mut w, _) in work {
+            w.sink = Sink::Sum { force: &mut *f, torque: &mut *torque, bound: &mut *bound };
             block_forces_widest(wide, kernel, &p, stride, w, dt, update, tally);
         }
+        return;
     }
-    let sums = Sums { outputs, bounds: output_bounds, active, incidence_start, incidence };
-    gather(&sums, f, torque, bound, parallel);
+    let starts: Vec<usize> = work.iter().map(|(_, start)| *start).collect();
+    let counts: Vec<usize> = work.into_par_iter().map(|(w, _)| block_forces_widest(wide, kernel, &p, stride, w, dt, update, &mut ())).collect();
+    // The outputs added in list order, the particles split in two halves that two threads
+    // fill at once (each reads every output, and adds those of its own particles).
+    let kept = Kept { pairs, outputs, bounds: output_bounds, blocks, starts: &starts, counts: &counts };
+    let mid = n / 2;
+    let (f_lo, f_hi) = f.split_at_mut(mid);
+    let (t_lo, t_hi) = torque.split_at_mut(mid);
+    let (b_lo, b_hi) = bound.split_at_mut(if implicit { mid } else { 0 });
+    rayon::join(|| kept.add_to(0, f_lo, t_lo, b_lo), || kept.add_to(mid, f_hi, t_hi, b_hi));
 }
 
-/// What [`gather`] reads: the pairs' outputs and which pairs overlapped, and each particle's
-/// pairs in ascending order.
-struct Sums<'a> {
+/// What the parallel blocks kept: the pairs' outputs and, per block, where it starts in the
+/// list and how many of its pairs overlapped (the first of its `hits`).
+struct Kept<'a> {
+    pairs: &'a [[u32; 2]],
     outputs: &'a [PairOutput],
     bounds: &'a [[f64; 2]],
-    active: &'a [bool],
-    incidence_start: &'a [u32],
-    incidence: &'a [u32],
+    blocks: &'a [crate::step::contacts::Block],
+    starts: &'a [usize],
+    counts: &'a [usize],
 }
 
-/// Every particle's overlapping pairs added to its force and torque (and rolling bound) in
-/// ascending pair order: the sums a sequential pair loop makes, particle by particle.
-fn gather(s: &Sums, f: &mut [Vec3], torque: &mut [Vec3], bound: &mut [f64], parallel: bool) {
-    // Particles added since the last build have no pairs.
-    let listed = s.incidence_start.len().saturating_sub(1).min(f.len());
-    let pairs_of = |q: usize| s.incidence[s.incidence_start[q] as usize..s.incidence_start[q + 1] as usize].iter().map(|&e| ((e >> 1) as usize, e & 1 == 1));
-    let one = |q: usize, fq: &mut Vec3, tq: &mut Vec3| {
-        for (k, as_j) in pairs_of(q) {
-            if !s.active[k] {
-                continue;
-            }
-            let o = &s.outputs[k];
-            let t = if as_j { &o.torque_j } else { &o.torque_i };
-            for d in 0..3 {
-                fq[d] += if as_j { -o.force[d] } else { o.force[d] };
-                tq[d] += t[d];
-            }
-        }
-    };
-    let (f, torque) = (&mut f[..listed], &mut torque[..listed]);
-    if parallel {
-        f.par_iter_mut().zip(torque.par_iter_mut()).enumerate().with_min_len(1024).for_each(|(q, (fq, tq))| one(q, fq, tq));
-    } else {
-        for (q, (fq, tq)) in f.iter_mut().zip(torque.iter_mut()).enumerate() {
-            one(q, fq, tq);
-        }
-    }
-    if !bound.is_empty() {
-        for (q, b) in bound[..listed].iter_mut().enumerate() {
-            for (k, as_j) in pairs_of(q) {
-                if s.active[k] {
-                    *b += s.bounds[k][as_j as usize];
+impl Kept<'_> {
+    /// Every overlapping pair's output added, in list order, to those of its two spheres whose
+    /// index lies in `first..first + f.len()` (`f`, `torque`, `bound` hold their sums; `bound`
+    /// is empty without an implicit rolling model).
+    fn add_to(&self, first: usize, f: &mut [Vec3], torque: &mut [Vec3], bound: &mut [f64]) {
+        let range = first..first + f.len();
+        for ((block, &start), &count) in self.blocks.iter().zip(self.starts).zip(self.counts) {
+            for &k in &block.hits[..count] {
+                let k = start + k as usize;
+                let o = &self.outputs[k];
+                let [i, j] = self.pairs[k].map(|q| q as usize);
+                if range.contains(&i) {
+                    let q = i - first;
+                    for d in 0..3 {
+                        f[q][d] += o.force[d];
+                        torque[q][d] += o.torque_i[d];
+                    }
+                    if !bound.is_empty() {
+                        bound[q] += self.bounds[k][0];
+                    }
+                }
+                if range.contains(&j) {
+                    let q = j - first;
+                    for d in 0..3 {
+                        f[q][d] += -o.force[d];
+                        torque[q][d] += o.torque_j[d];
+                    }
+                    if !bound.is_empty() {
+                        bound[q] += self.bounds[k][1];
+                    }
                 }
             }
         }
