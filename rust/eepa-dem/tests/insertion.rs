@@ -283,6 +283,42 @@ fn fill_deck_matches_liggghts_through_atom_sorts_and_history_sign_flips() {
     assert!((v8(3045) - v8(3040)).abs() > 10.0 * (v8(3040) - v8(3035)).abs(), "{} {} {}", v8(3035), v8(3040), v8(3045));
 }
 
+/// The same fill deck through its whole rain (75000 steps, 400 spheres settling into the
+/// mould, a pair list of several blocks of eepa-dem's force loop): every sphere's position and
+/// velocity, every 1000 steps, the same text as LIGGGHTS' at %.17g. (Summed block by block,
+/// as eepa-dem once did, the fill departed from LIGGGHTS at step 41000.)
+#[test]
+fn fill_deck_matches_liggghts_to_the_end_of_its_rain() {
+    let dir = tempfile::tempdir().unwrap();
+    let decks = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../inputs/consolidation");
+    for f in ["in.fill", "scale-ci.in", "setup.in", "materials-edinburgh.in", "walls.in"] {
+        std::fs::copy(decks.join(f), dir.path().join(f)).unwrap();
+    }
+    let fill = std::fs::read_to_string(decks.join("in.fill")).unwrap();
+    let head = fill.split("run             ${fillsteps}").next().unwrap();
+    for engine in ["liggghts", "dem"] {
+        let deck = format!(
+            "{head}dump d all custom 1000 dump.{engine} id x y z vx vy vz\n\
+             dump_modify d sort id format \"%d %.17g %.17g %.17g %.17g %.17g %.17g\"\nrun ${{fillsteps}}\n"
+        )
+        .replace("variable model index eepa", "variable model index edinburgh")
+        .replace("${out}/fill.txt", "fill.txt");
+        if engine == "liggghts" {
+            run_liggghts(dir.path(), &deck);
+        } else {
+            run_dem(dir.path(), &deck);
+        }
+    }
+    let a = read_dump(&dir.path().join("dump.liggghts"));
+    let b = read_dump(&dir.path().join("dump.dem"));
+    let last = a.keys().map(|k| k.0).max().unwrap();
+    assert!(last >= 75000 && a.keys().filter(|k| k.0 == last).count() == 400, "the fill should end at step 75000 with 400 spheres");
+    assert_eq!(a.keys().collect::<Vec<_>>(), b.keys().collect::<Vec<_>>());
+    for (k, va) in &a {
+        assert_eq!(va, &b[k], "step {} atom {}", k.0, k.1);
+    }
+}
+
 /// With shrink-wrapped sides (`boundary m m m`, as LIGGGHTS' tutorials have) LIGGGHTS counts
 /// the box as changing and measures the insertion region's volume again before each
 /// `insert/pack`, from the region's random stream: the same spheres as LIGGGHTS at each of
