@@ -68,8 +68,9 @@ pub enum DumpStyle {
     MeshVtk { stress: bool, wear: bool },
     /// `local`: one line per row of local computes (`c_ID[k]`, `index`), LAMMPS' dump local.
     Local,
-    /// `local/gran/vtk`: the rows of a pair/gran/local compute (its ID in `names`) as legacy
-    /// VTK poly data, a line per contact, in the bytes of LIGGGHTS' VTK writer.
+    /// `local/gran/vtk`: the rows of a pair/gran/local or wall/gran/local compute (its ID in
+    /// `names`) as legacy VTK poly data, a line per contact, in the bytes of LIGGGHTS' VTK
+    /// writer.
     LocalGranVtk,
 }
 
@@ -570,7 +571,6 @@ impl DumpCustom {
     }
 }
 
-/// The file of one VTK snapshot, and its box file (LIGGGHTS' DumpCustomVTK::setFileCurrent:
 /// LIGGGHTS' contacts file (DumpLocalGran::buf2arrays, written by VTK's legacy poly data
 /// writer, file version 5.1): per contact the points x1, x2 (and the contact point) as
 /// floats, a line x1–x2 (and x1–cp, x2–cp, each repeating the contact's cell values), then the
@@ -633,6 +633,7 @@ fn vtk_list(s: &mut String, values: impl Iterator<Item = String>) {
     s.push('\n');
 }
 
+/// The file of one VTK snapshot, and its box file (LIGGGHTS' DumpCustomVTK::setFileCurrent:
 /// `dump*.vtk` → `dump100.vtk`, `dumpboundingBox_100.vtk`; without `*`, `d.vtk`,
 /// `d_boundingBox.vtk`).
 fn vtk_paths(pattern: &str, step: u64) -> (String, String) {

@@ -44,8 +44,8 @@ pub struct PairContacts {
     pub active: Vec<bool>,
     /// The pair list cut into blocks for the force loop (see `force::pair_forces`).
     pub blocks: Vec<Block>,
-    /// Scratch of the force loop with more than one block: each overlapping pair's output
-    /// (and rolling-bound shares), summed particle by particle afterwards.
+    /// Scratch of the force loop's parallel blocks: each overlapping pair's output (and
+    /// rolling-bound shares), added to the particles in list order afterwards.
     pub outputs: Vec<PairOutput>,
     pub output_bounds: Vec<[f64; 2]>,
     /// For particle p, `incidence[incidence_start[p]..incidence_start[p+1]]` lists its pairs in
