@@ -243,6 +243,17 @@ fn insertion_errors_name_file_line_and_reason() {
     );
 }
 
+/// The consolidation test's fill deck up to its rain (`run ${fillsteps}`), its includes copied
+/// into `dir`.
+fn fill_head(dir: &std::path::Path) -> String {
+    let decks = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../inputs/consolidation");
+    for f in ["in.fill", "scale-ci.in", "setup.in", "materials-edinburgh.in", "walls.in"] {
+        std::fs::copy(decks.join(f), dir.join(f)).unwrap();
+    }
+    let fill = std::fs::read_to_string(decks.join("in.fill")).unwrap();
+    fill.split("run             ${fillsteps}").next().unwrap().to_string()
+}
+
 /// The consolidation test's own fill deck (edinburgh/stiffness, adhesion, rolling friction,
 /// Hertz mould and base) through its first 3300 steps: two rain showers, collisions, the atom
 /// sorts of steps 0, 1000, 2000 and 3000, and the pair whose i/j orientation the sort of step
@@ -252,13 +263,8 @@ fn insertion_errors_name_file_line_and_reason() {
 #[test]
 fn fill_deck_matches_liggghts_through_atom_sorts_and_history_sign_flips() {
     let dir = tempfile::tempdir().unwrap();
-    let decks = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../inputs/consolidation");
-    for f in ["in.fill", "scale-ci.in", "setup.in", "materials-edinburgh.in", "walls.in"] {
-        std::fs::copy(decks.join(f), dir.path().join(f)).unwrap();
-    }
-    let fill = std::fs::read_to_string(decks.join("in.fill")).unwrap();
+    let head = fill_head(dir.path());
     let fmt = "\"%d %.17g %.17g %.17g %.17g %.17g %.17g\"";
-    let head = fill.split("run             ${fillsteps}").next().unwrap();
     for engine in ["liggghts", "dem"] {
         let deck = format!(
             "{head}run 3000\ndump d all custom 5 dump.{engine} id x y z vx vy vz\ndump_modify d format {fmt}\nrun 300\n"
@@ -290,12 +296,7 @@ fn fill_deck_matches_liggghts_through_atom_sorts_and_history_sign_flips() {
 #[test]
 fn fill_deck_matches_liggghts_to_the_end_of_its_rain() {
     let dir = tempfile::tempdir().unwrap();
-    let decks = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../inputs/consolidation");
-    for f in ["in.fill", "scale-ci.in", "setup.in", "materials-edinburgh.in", "walls.in"] {
-        std::fs::copy(decks.join(f), dir.path().join(f)).unwrap();
-    }
-    let fill = std::fs::read_to_string(decks.join("in.fill")).unwrap();
-    let head = fill.split("run             ${fillsteps}").next().unwrap();
+    let head = fill_head(dir.path());
     for engine in ["liggghts", "dem"] {
         let deck = format!(
             "{head}dump d all custom 1000 dump.{engine} id x y z vx vy vz\n\

@@ -15,11 +15,6 @@ use common::*;
 
 const FULL: &str = "%d %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g";
 
-/// A file's text, empty if it does not exist.
-fn text_if(path: &std::path::Path) -> String {
-    std::fs::read_to_string(path).unwrap_or_default()
-}
-
 /// Thermo and the dumps every `every` steps into `file` (+ `.img`, `.c`, `.pl`).
 fn outputs(file: &str, every: u32) -> String {
     let pl: Vec<String> = (1..=12).map(|k| format!("c_pl[{k}]")).collect();
@@ -106,7 +101,12 @@ fn assert_identical(dir: &std::path::Path, label: &str) {
     assert!(a == b, "{label}: the pair/gran/local dumps differ");
     // The same rows as LIGGGHTS' VTK contact files, byte for byte.
     let vtk = same_vtk_files(dir, "dump.liggghts_pv", "dump.dem_pv");
-    let with_contacts = (0..=100_000).step_by(100).filter(|k| text_if(&dir.join(format!("dump.liggghts_pv{k}.vtk"))).contains("CELL_DATA")).count();
+    let with_contacts = std::fs::read_dir(dir)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().starts_with("dump.liggghts_pv"))
+        .filter(|e| std::fs::read_to_string(e.path()).unwrap().contains("CELL_DATA"))
+        .count();
     println!("{label}: {vtk} local/gran/vtk files identical, {with_contacts} with contacts");
     assert!(with_contacts > 0, "{label}: no contacts in the local/gran/vtk files");
     // Thermo rows (step, atoms, kinetic energy), wherever insertion messages break the table.

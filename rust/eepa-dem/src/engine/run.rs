@@ -180,31 +180,35 @@ fn write_dumps(engine: &mut Engine, setup: bool) -> Result<(), String> {
             continue;
         }
         if engine.dumps[k].style == crate::output::dump::DumpStyle::LocalGranVtk {
-            write_local_gran_vtk(engine, k, step)?;
+            let dump = &engine.dumps[k];
+            let (cid, id) = (dump.names[0].clone(), dump.id.clone());
+            let c = engine.computes.iter().find(|c| c.id() == cid).ok_or_else(|| format!("dump {id}: compute '{cid}' does not exist"))?;
+            let pgl = c.as_pair_local().ok_or_else(|| format!("dump {id}: compute {cid} is not a pair/gran/local compute"))?;
+            let (columns, history) = local_columns(engine, pgl, &id, &cid)?;
+            let layout = pgl.vtk_layout(history).ok_or_else(|| format!("dump {id}: compute {cid} writes no positions"))?;
+            engine.dumps[k].write_local_gran_vtk(step, &layout, &columns)?;
             continue;
         }
         let mut computed = Vec::new();
-        // The touching pairs, evaluated once per snapshot for the local computes.
-        let mut pairs = None;
-        let mut walls = None;
+        // Each local compute's columns, evaluated once per snapshot.
+        let mut local: Vec<(String, Vec<Vec<f64>>)> = Vec::new();
         for (cid, col) in engine.dumps[k].compute_columns() {
             let dump = &engine.dumps[k];
             let c = engine.computes.iter().find(|c| c.id() == cid).ok_or_else(|| format!("dump {}: compute '{cid}' does not exist", dump.id))?;
-            let local = dump.style == crate::output::dump::DumpStyle::Local;
-            match (local, c.as_pair_local()) {
+            let is_local = dump.style == crate::output::dump::DumpStyle::Local;
+            match (is_local, c.as_pair_local()) {
                 (true, Some(pgl)) => {
-                    let columns = if pgl.wall {
-                        let wall = engine.mesh_wall_for_local().ok_or_else(|| format!("dump {}: compute {cid}: no mesh wall/gran fix is left", dump.id))?;
-                        let (records, history) = walls.get_or_insert_with(|| step::local::wall_contacts(&engine.scene, wall, engine.settings.dt));
-                        pgl.wall_columns(&engine.scene, records, *history)?
-                    } else {
-                        let records = pairs.get_or_insert_with(|| step::local::pair_contacts(&engine.scene, &engine.state, &engine.settings));
-                        let history = engine.state.law.as_ref().map_or(0, |l| l.history_len);
-                        pgl.columns(&engine.scene, records, history)
+                    let at = match local.iter().position(|(id, _)| *id == cid) {
+                        Some(at) => at,
+                        None => {
+                            local.push((cid.clone(), local_columns(engine, pgl, &dump.id, &cid)?.0));
+                            local.len() - 1
+                        }
                     };
+                    let columns = &local[at].1;
                     let k = col.ok_or_else(|| format!("dump {}: compute {cid} has {} local columns: name one as c_{cid}[k]", dump.id, columns.len()))?;
-                    let column = columns.into_iter().nth(k - 1).ok_or_else(|| format!("dump {}: compute {cid} has no local column {k}", dump.id))?;
-                    computed.push(column);
+                    let column = columns.get(k - 1).ok_or_else(|| format!("dump {}: compute {cid} has no local column {k}", dump.id))?;
+                    computed.push(column.clone());
                 }
                 (true, None) => return Err(format!("dump {}: compute {cid} ({}) does not calculate local data (pair/gran/local and wall/gran/local do)", dump.id, c.style())),
                 (false, Some(_)) => return Err(format!("dump {}: compute {cid} calculates local data, which 'dump local' writes, not per-atom values", dump.id)),
@@ -217,23 +221,18 @@ fn write_dumps(engine: &mut Engine, setup: bool) -> Result<(), String> {
     Ok(())
 }
 
-/// A `dump local/gran/vtk` snapshot: its pair/gran/local compute's rows, evaluated now.
-fn write_local_gran_vtk(engine: &mut Engine, k: usize, step: u64) -> Result<(), String> {
-    let dump = &engine.dumps[k];
-    let cid = &dump.names[0];
-    let c = engine.computes.iter().find(|c| c.id() == cid).ok_or_else(|| format!("dump {}: compute '{cid}' does not exist", dump.id))?;
-    let pgl = c.as_pair_local().ok_or_else(|| format!("dump {}: compute {cid} is not a pair/gran/local compute", dump.id))?;
-    let (columns, history) = if pgl.wall {
-        let wall = engine.mesh_wall_for_local().ok_or_else(|| format!("dump {}: compute {cid}: no mesh wall/gran fix is left", dump.id))?;
+/// The columns of the local compute `pgl` (ID `cid`, for dump `dump`'s errors) evaluated
+/// now: its pairs' or its mesh contacts' rows, and how many history values each holds.
+fn local_columns(engine: &Engine, pgl: &crate::output::compute::PairGranLocal, dump: &str, cid: &str) -> Result<(Vec<Vec<f64>>, usize), String> {
+    if pgl.wall {
+        let wall = engine.mesh_wall_for_local().ok_or_else(|| format!("dump {dump}: compute {cid}: no mesh wall/gran fix is left"))?;
         let (records, history) = step::local::wall_contacts(&engine.scene, wall, engine.settings.dt);
-        (pgl.wall_columns(&engine.scene, &records, history)?, history)
+        Ok((pgl.wall_columns(&engine.scene, &records, history)?, history))
     } else {
         let records = step::local::pair_contacts(&engine.scene, &engine.state, &engine.settings);
         let history = engine.state.law.as_ref().map_or(0, |l| l.history_len);
-        (pgl.columns(&engine.scene, &records, history), history)
-    };
-    let layout = pgl.vtk_layout(history).ok_or_else(|| format!("dump {}: compute {cid} writes no positions", dump.id))?;
-    engine.dumps[k].write_local_gran_vtk(step, &layout, &columns)
+        Ok((pgl.columns(&engine.scene, &records, history), history))
+    }
 }
 
 /// The energy ledger's row for the thermo line just written.

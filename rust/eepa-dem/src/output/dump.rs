@@ -148,7 +148,7 @@ impl DumpCustom {
             if !(stress || wear) {
                 return Err("Dump mesh/vtk: No dump quantity selected".into());
             }
-            return Ok(DumpCustom::of_meshes(&args[0], groupbit, DumpStyle::MeshVtk { stress, wear }, every, path, meshes));
+            return Ok(DumpCustom::named(&args[0], groupbit, DumpStyle::MeshVtk { stress, wear }, every, path, meshes));
         }
         if style == DumpStyle::LocalGranVtk {
             // dump_local_gran.cpp: an optional `local_gran`, the compute's ID, nothing after it.
@@ -160,7 +160,7 @@ impl DumpCustom {
             if [".vtp", ".vtu", ".pvtp", ".pvtu"].iter().any(|x| path.ends_with(x)) {
                 return Err(format!("dump local/gran/vtk file '{path}': eepa-dem writes legacy .vtk files only (no XML .vtp/.vtu)"));
             }
-            return Ok(DumpCustom::of_meshes(&args[0], groupbit, style, every, path, vec![compute.clone()]));
+            return Ok(DumpCustom::named(&args[0], groupbit, style, every, path, vec![compute.clone()]));
         }
         if style == DumpStyle::MeshStl {
             if !path.contains('*') {
@@ -175,7 +175,7 @@ impl DumpCustom {
                     id => meshes.push(id.to_string()),
                 }
             }
-            return Ok(DumpCustom::of_meshes(&args[0], groupbit, style, every, path, meshes));
+            return Ok(DumpCustom::named(&args[0], groupbit, style, every, path, meshes));
         }
         let columns = match style {
             DumpStyle::Local => args[5..]
@@ -219,8 +219,9 @@ impl DumpCustom {
         })
     }
 
-    /// A dump of meshes (no atom columns): mesh fix IDs in `names`.
-    fn of_meshes(id: &str, groupbit: u32, style: DumpStyle, every: u64, path: String, meshes: Vec<String>) -> DumpCustom {
+    /// A dump without atom columns: `names` holds mesh fix IDs, or the compute's ID of a
+    /// local/gran/vtk dump.
+    fn named(id: &str, groupbit: u32, style: DumpStyle, every: u64, path: String, meshes: Vec<String>) -> DumpCustom {
         DumpCustom {
             id: id.to_string(),
             groupbit,

@@ -517,7 +517,7 @@ pub fn pair_constants<K: ContactKernel>(kernel: &K, p: ParticleView, contacts: &
     }));
 }
 
-/// One block's share of the pair arrays, and where its contacts go.
+/// One block's share of the pair arrays.
 struct BlockWork<'a> {
     pairs: &'a [[u32; 2]],
     constants: &'a [PairConstants],
@@ -525,7 +525,6 @@ struct BlockWork<'a> {
     touched: &'a mut [bool],
     active: &'a mut [bool],
     hits: &'a mut Vec<u32>,
-    sink: Sink<'a>,
 }
 
 /// Where a block puts each overlapping pair's output.
@@ -573,8 +572,8 @@ fn runs_batched<K: ContactKernel, T: Tally<K>>(kernel: &K, update: bool, stride:
 /// the kernel has a batched form; returns how many overlapped (the first entries of the
 /// block's `hits`).
 #[inline(always)]
-fn block_forces<X: batch::Lanes, K: ContactKernel, T: Tally<K>>(kernel: &K, p: &ParticleView, stride: usize, w: BlockWork, dt: f64, update: bool, tally: &mut T) -> usize {
-    let BlockWork { pairs, constants, history, touched, active, hits, mut sink } = w;
+fn block_forces<X: batch::Lanes, K: ContactKernel, T: Tally<K>>(kernel: &K, p: &ParticleView, stride: usize, w: BlockWork, mut sink: Sink, dt: f64, update: bool, tally: &mut T) -> usize {
+    let BlockWork { pairs, constants, history, touched, active, hits } = w;
     // The view is trimmed: every array has this length.
     let n = p.x.len();
     let hits = touching_pairs(p, pairs, active, hits);
@@ -659,22 +658,22 @@ fn block_forces<X: batch::Lanes, K: ContactKernel, T: Tally<K>>(kernel: &K, p: &
 /// [`block_forces`] with the widest lanes this CPU runs: four (AVX) where the kernel has a
 /// batched form and the CPU has AVX, else two (SSE2).
 #[inline(always)]
-fn block_forces_widest<K: ContactKernel, T: Tally<K>>(wide: bool, kernel: &K, p: &ParticleView, stride: usize, w: BlockWork, dt: f64, update: bool, tally: &mut T) -> usize {
+fn block_forces_widest<K: ContactKernel, T: Tally<K>>(wide: bool, kernel: &K, p: &ParticleView, stride: usize, w: BlockWork, sink: Sink, dt: f64, update: bool, tally: &mut T) -> usize {
     #[cfg(target_arch = "x86_64")]
     if wide {
         // SAFETY: `wide` is `batch::wide_lanes()`: this CPU has AVX.
-        return unsafe { block_forces_avx(kernel, p, stride, w, dt, update, tally) };
+        return unsafe { block_forces_avx(kernel, p, stride, w, sink, dt, update, tally) };
     }
     let _ = wide;
-    block_forces::<batch::L2, K, T>(kernel, p, stride, w, dt, update, tally)
+    block_forces::<batch::L2, K, T>(kernel, p, stride, w, sink, dt, update, tally)
 }
 
 /// [`block_forces`] with four lanes, compiled for AVX (no FMA: the same bits as scalar code).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
 #[allow(clippy::too_many_arguments)]
-fn block_forces_avx<K: ContactKernel, T: Tally<K>>(kernel: &K, p: &ParticleView, stride: usize, w: BlockWork, dt: f64, update: bool, tally: &mut T) -> usize {
-    block_forces::<batch::L4, K, T>(kernel, p, stride, w, dt, update, tally)
+fn block_forces_avx<K: ContactKernel, T: Tally<K>>(kernel: &K, p: &ParticleView, stride: usize, w: BlockWork, sink: Sink, dt: f64, update: bool, tally: &mut T) -> usize {
+    block_forces::<batch::L4, K, T>(kernel, p, stride, w, sink, dt, update, tally)
 }
 
 /// [`add_pair`] without bounds checks.
@@ -736,6 +735,7 @@ pub fn pair_forces<K: ContactKernel, T: Tally<K>>(kernel: &K, p: ParticleView, c
     }
     // Cut every per-pair array at the block boundaries.
     let mut work = Vec::with_capacity(blocks.len());
+    let mut sinks = Vec::with_capacity(if parallel { blocks.len() } else { 0 });
     {
         let (mut pairs, mut constants) = (&pairs[..], &constants[..]);
         let (mut history, mut touched, mut active) = (&mut history[..], &mut touched[..], &mut active[..]);
@@ -748,29 +748,26 @@ pub fn pair_forces<K: ContactKernel, T: Tally<K>>(kernel: &K, p: ParticleView, c
             let (bt, rt) = std::mem::take(&mut touched).split_at_mut(len);
             let (ba, ra) = std::mem::take(&mut active).split_at_mut(len);
             (pairs, constants, history, touched, active) = (rp, rc, rh, rt, ra);
-            let sink = if parallel {
+            if parallel {
                 let (bo, ro) = std::mem::take(&mut outputs).split_at_mut(len);
                 let (bb, rb) = std::mem::take(&mut bounds).split_at_mut(if implicit { len } else { 0 });
                 (outputs, bounds) = (ro, rb);
-                Sink::Keep { outputs: bo, bounds: bb }
-            } else {
-                Sink::Sum { force: &mut [], torque: &mut [], bound: &mut [] }
-            };
-            work.push((BlockWork { pairs: bp, constants: bc, history: bh, touched: bt, active: ba, hits: &mut block.hits, sink }, block.pairs.start));
+                sinks.push(Sink::Keep { outputs: bo, bounds: bb });
+            }
+            work.push(BlockWork { pairs: bp, constants: bc, history: bh, touched: bt, active: ba, hits: &mut block.hits });
         }
     }
     if !parallel {
-        for (mut w, _) in work {
-            w.sink = Sink::Sum { force: &mut *f, torque: &mut *torque, bound: &mut *bound };
-            block_forces_widest(wide, kernel, &p, stride, w, dt, update, tally);
+        for w in work {
+            let sink = Sink::Sum { force: &mut *f, torque: &mut *torque, bound: &mut *bound };
+            block_forces_widest(wide, kernel, &p, stride, w, sink, dt, update, tally);
         }
         return;
     }
-    let starts: Vec<usize> = work.iter().map(|(_, start)| *start).collect();
-    let counts: Vec<usize> = work.into_par_iter().map(|(w, _)| block_forces_widest(wide, kernel, &p, stride, w, dt, update, &mut ())).collect();
+    let counts: Vec<usize> = work.into_par_iter().zip(sinks).map(|(w, sink)| block_forces_widest(wide, kernel, &p, stride, w, sink, dt, update, &mut ())).collect();
     // The outputs added in list order, the particles split in two halves that two threads
     // fill at once (each reads every output, and adds those of its own particles).
-    let kept = Kept { pairs, outputs, bounds: output_bounds, blocks, starts: &starts, counts: &counts };
+    let kept = Kept { pairs, outputs, bounds: output_bounds, blocks, counts: &counts };
     let mid = n / 2;
     let (f_lo, f_hi) = f.split_at_mut(mid);
     let (t_lo, t_hi) = torque.split_at_mut(mid);
@@ -778,14 +775,13 @@ pub fn pair_forces<K: ContactKernel, T: Tally<K>>(kernel: &K, p: ParticleView, c
     rayon::join(|| kept.add_to(0, f_lo, t_lo, b_lo), || kept.add_to(mid, f_hi, t_hi, b_hi));
 }
 
-/// What the parallel blocks kept: the pairs' outputs and, per block, where it starts in the
-/// list and how many of its pairs overlapped (the first of its `hits`).
+/// What the parallel blocks kept: the pairs' outputs and, per block, how many of its pairs
+/// overlapped (the first of its `hits`).
 struct Kept<'a> {
     pairs: &'a [[u32; 2]],
     outputs: &'a [PairOutput],
     bounds: &'a [[f64; 2]],
     blocks: &'a [crate::step::contacts::Block],
-    starts: &'a [usize],
     counts: &'a [usize],
 }
 
@@ -795,9 +791,9 @@ impl Kept<'_> {
     /// is empty without an implicit rolling model).
     fn add_to(&self, first: usize, f: &mut [Vec3], torque: &mut [Vec3], bound: &mut [f64]) {
         let range = first..first + f.len();
-        for ((block, &start), &count) in self.blocks.iter().zip(self.starts).zip(self.counts) {
+        for (block, &count) in self.blocks.iter().zip(self.counts) {
             for &k in &block.hits[..count] {
-                let k = start + k as usize;
+                let k = block.pairs.start + k as usize;
                 let o = &self.outputs[k];
                 let [i, j] = self.pairs[k].map(|q| q as usize);
                 if range.contains(&i) {
